@@ -1,0 +1,31 @@
+"""ctrlfric: friction-aware rest-to-rest design for flexible systems.
+
+A python-control extension implementing "Desensitized control of vibratory
+systems with friction: linear programming approach" (Optimal Control
+Applications and Methods, 2004).
+"""
+
+from . import config, paper, plant
+from .chain import MassSpringChain, mass_spring_chain
+from .design import design_rest_to_rest, rigid_translation
+from .energy import residual_energy
+from .equivalent import equivalent_control, stuck_intervals
+from .exceptions import (CtrlfricError, InfeasibleError, ModelError, NonCollocatedError,
+                         SolverError, VerificationWarning)
+from .friction import Friction
+from .pulses import PulseSequence
+from .result import DesignResult
+from .simulate import FrictionResponseData, simulate_friction
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "MassSpringChain", "mass_spring_chain", "Friction",
+    "design_rest_to_rest", "rigid_translation", "DesignResult",
+    "equivalent_control", "stuck_intervals",
+    "simulate_friction", "FrictionResponseData", "residual_energy",
+    "PulseSequence",
+    "CtrlfricError", "ModelError", "NonCollocatedError", "InfeasibleError", "SolverError",
+    "VerificationWarning",
+    "config", "paper", "plant",
+]

@@ -1,0 +1,152 @@
+"""Command-line interface: ``ctrlfric design``, ``ctrlfric paper``.
+
+Run ``ctrlfric --help`` (or ``python -m ctrlfric --help``).
+"""
+
+import argparse
+import json
+
+import sys
+import warnings
+
+__all__ = ["main"]
+
+
+def _chain_args(p):
+    p.add_argument("--masses", type=float, nargs="+", required=True, metavar="M",
+                   help="masses in kg, m1 .. mn")
+    p.add_argument("--springs", type=float, nargs="+", default=None, metavar="K",
+                   help="spring constants in N/m: one for every link, or one per link")
+    p.add_argument("--dampers", type=float, nargs="+", default=[0.0], metavar="C",
+                   help="damping in N s/m (default 0)")
+    p.add_argument("--actuated", type=int, default=1,
+                   help="mass pushed by the input and subject to friction, 1-based (default 1)")
+
+
+def _parser():
+    parser = argparse.ArgumentParser(
+        prog="ctrlfric",
+        description="Friction-aware minimum-time rest-to-rest inputs for spring-mass chains.")
+    sub = parser.add_subparsers(dest="command", required=True)
+    d = sub.add_parser("design", help="design one rest-to-rest manoeuvre")
+    _chain_args(d)
+    d.add_argument("--static", type=float, default=0.0, help="static friction f_s in N")
+    d.add_argument("--coulomb", type=float, default=0.0, help="Coulomb friction f_c in N")
+    d.add_argument("--umax", type=float, required=True, help="largest input force in N")
+    d.add_argument("--umin", type=float, default=None, help="smallest input (default -umax)")
+    d.add_argument("--distance", type=float, required=True,
+                   help="every mass moves by this distance in m, rest to rest")
+    d.add_argument("--samples", type=int, default=400, help="number of LP samples N")
+    d.add_argument("--positive", action="store_true",
+                   help="positive-pulse design, 0 <= u <= umax (Eq. 16)")
+    d.add_argument("--solver", choices=["clarabel", "highs"], default=None)
+    d.add_argument("--json", action="store_true", help="print one JSON object")
+    p = sub.add_parser("paper", help="reproduce the designs of the paper's Figures 3-9")
+    p.add_argument("--out", default=None, help="folder for the PNG figures")
+    p.add_argument("--samples", type=int, default=400)
+    return parser
+
+
+def _chain(args):
+    from .chain import MassSpringChain
+
+    springs = args.springs if args.springs is not None else []
+    if len(args.masses) > 1 and not springs:
+        raise ValueError("--springs is required for more than one mass")
+    springs = springs[0] if len(springs) == 1 else springs
+    dampers = args.dampers[0] if len(args.dampers) == 1 else args.dampers
+    if not 1 <= args.actuated <= len(args.masses):
+        raise ValueError(f"--actuated must be between 1 and {len(args.masses)}")
+    return MassSpringChain(args.masses, springs if len(args.masses) > 1 else [], dampers
+                           if len(args.masses) > 1 else [], actuated=args.actuated - 1)
+
+
+def _design(args, out):
+    from .design import design_rest_to_rest, rigid_translation
+    from .friction import Friction
+
+    chain = _chain(args)
+    friction = Friction(args.static, args.coulomb)
+    sys_ = chain.statespace()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = design_rest_to_rest(sys_, rigid_translation(sys_, args.distance), umax=args.umax,
+                                  umin=args.umin, friction=friction, positive=args.positive,
+                                  num_samples=args.samples, solver=args.solver)
+    if args.json:
+        out.write(json.dumps(res.to_dict()) + "\n")
+    else:
+        out.write(res.summary() + "\n\n" + res.pulses.table() + "\n")
+    return 0 if res.success else 3
+
+
+def _paper(args, out):
+    from .design import design_rest_to_rest, rigid_translation
+    from .paper import FIGURE_DESIGNS, two_mass_example
+
+    ex = two_mass_example()
+    sys_ = ex.sys
+    if args.out:
+        import os
+
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        os.makedirs(args.out, exist_ok=True)
+    out.write(f"{'figure':<12} {'d (m)':>7} {'input':>8} {'t_f (s)':>10} {'switches':>8} "
+              f"{'pulses':>6} {'stuck':>5} {'LPs':>4} {'s':>6} {'E_res (J)':>10} ok\n")
+    ok = True
+    for fig, d, positive in FIGURE_DESIGNS:
+        res = design_rest_to_rest(sys_, rigid_translation(sys_, d), umax=ex.umax,
+                                  friction=ex.friction, positive=positive,
+                                  num_samples=args.samples)
+        ok &= res.success
+        out.write(f"{fig:<12} {d:>7g} {'positive' if positive else 'bipolar':>8} "
+                  f"{res.tf:>10.6f} {len(res.switch_times):>8d} {len(res.pulses.pulses()):>6d} "
+                  f"{int(res.stuck.sum()):>5d} {res.lp_solves:>4d} {res.design_seconds:>6.3f} "
+                  f"{res.residual_energy:>10.2e} {'yes' if res.success else 'NO'}\n")
+        if args.out:
+            f = res.plot(title=f"{fig}: d = {d} m, {'positive' if positive else 'bipolar'}")
+            name = fig.lower().replace(" ", "").replace("figures", "fig").replace("figure", "fig")
+            f.savefig(os.path.join(args.out, f"{name}_{'pos' if positive else 'bip'}.png"),
+                      dpi=90)
+            plt.close(f)
+    return 0 if ok else 3
+
+
+def main(argv=None, out=None):
+    """Run the command line; return the exit code.
+
+    Examples
+    --------
+    >>> import io, json, ctrlfric.cli as cli
+    >>> buf = io.StringIO()
+    >>> cli.main(['design', '--masses', '1', '1', '--springs', '1', '--umax', '1',
+    ...           '--distance', '1', '--samples', '100', '--json'], out=buf)
+    0
+    >>> round(json.loads(buf.getvalue())['tf'], 1)
+    4.2
+    """
+    out = out or sys.stdout
+    args = _parser().parse_args(argv)
+    try:
+        if args.command == "design":
+            return _design(args, out)
+        return _paper(args, out)
+    except ValueError as err:  # ctrlfric errors subclass ValueError
+        msg = str(err).splitlines()[0] if str(err) else type(err).__name__
+        sys.stderr.write(f"ctrlfric: error: {msg}\n")
+        return 2
+
+
+def entry_point():
+    """Console-script entry point."""
+    sys.exit(main())
+
+
+if __name__ == "__main__":  # pragma: no cover
+    entry_point()
+
+

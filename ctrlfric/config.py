@@ -1,0 +1,91 @@
+"""Package defaults for ctrlfric.
+
+ctrlfric keeps its own small defaults dictionary (like python-control's
+``config.defaults``, but separate from it so that ``ct.reset_defaults()`` is
+not confused by unknown keys).  Precedence is keyword argument, then
+``ctrlfric.config.defaults``, then the built-in value.
+
+Examples
+--------
+>>> import ctrlfric as cf
+>>> cf.config.defaults['design.num_samples']
+400
+>>> with cf.config.use(**{'design.num_samples': 100}):
+...     cf.config.defaults['design.num_samples']
+100
+"""
+
+import contextlib
+
+__all__ = ["defaults", "reset_defaults", "use"]
+
+_BUILTIN = {
+    # LP design
+    "design.num_samples": 400,
+    "design.solver": "clarabel",  # or "highs" (scipy.optimize.linprog)
+    "design.tf_rtol": 1e-7,  # relative tolerance of the minimum-time search
+    "design.velocity_epsilon": 1e-6,  # eps of Eq. (10), relative to d / t_f
+    "design.breakaway_margin": 1e-6,  # eps of Eq. (11), relative to max|u|
+    "design.solver_tol": 1e-10,  # absolute tolerance on scaled LP rows
+    "design.coarse_samples": 48,  # samples of the coarse pre-search
+    "design.max_lp_solves": 80,
+    # equivalent control (Eq. 15)
+    "equivalent.stuck_tolerance": 1e-4,  # stuck if v <= eps + tol * d / t_f
+    # verification
+    "verify.linear_rtol": 1e-6,  # final-state error of the ZOH propagation
+    "verify.position_rtol": 2e-2,  # nonlinear final position error / distance
+    "verify.energy_rtol": 2e-2,  # nonlinear residual energy / manoeuvre energy
+}
+
+defaults = dict(_BUILTIN)
+
+
+def reset_defaults():
+    """Restore every ctrlfric default to its built-in value.
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> cf.config.defaults['design.num_samples'] = 50
+    >>> cf.config.reset_defaults()
+    >>> cf.config.defaults['design.num_samples']
+    400
+    """
+    defaults.clear()
+    defaults.update(_BUILTIN)
+
+
+@contextlib.contextmanager
+def use(**overrides):
+    """Temporarily override defaults inside a ``with`` block.
+
+    Parameters
+    ----------
+    **overrides
+        Keys of :data:`defaults` with their temporary values.
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> with cf.config.use(**{'design.solver': 'highs'}):
+    ...     cf.config.defaults['design.solver']
+    'highs'
+    """
+    unknown = set(overrides) - set(_BUILTIN)
+    if unknown:
+        from .exceptions import CtrlfricError
+
+        raise CtrlfricError(f"unknown ctrlfric default(s) {sorted(unknown)}; "
+                            f"known keys are {sorted(_BUILTIN)}")
+    saved = dict(defaults)
+    defaults.update(overrides)
+    try:
+        yield
+    finally:
+        defaults.clear()
+        defaults.update(saved)
+
+
+def get(name, value=None):
+    """Return ``value`` unless it is None, else the default ``name``."""
+    return defaults[name] if value is None else value

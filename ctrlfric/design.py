@@ -1,0 +1,254 @@
+"""Friction-aware minimum-time rest-to-rest design (paper Sections 2-4)."""
+
+import time as _time
+
+import numpy as np
+
+from .config import get
+from .equivalent import equivalent_control, stuck_intervals
+from .exceptions import CtrlfricError, InfeasibleError, ModelError
+from .friction import Friction
+from .lp import RestToRestLP
+from .plant import frictional_plant
+from .result import DesignResult
+from .search import minimum_time
+from .validation import finite_scalar, sample_count, state_vector
+from .verify import verify_input
+
+__all__ = ["design_rest_to_rest", "rigid_translation"]
+
+
+def rigid_translation(sys, distance):
+    """Final state in which every mass has moved by ``distance`` and is at rest.
+
+    Parameters
+    ----------
+    sys : control.StateSpace or MassSpringChain
+        Plant with the mechanical layout ``[q; qdot]``.
+    distance : float
+        Displacement of every mass (m).
+
+    Returns
+    -------
+    ndarray
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> cf.rigid_translation(cf.mass_spring_chain([80, 100], 1e5), 0.1)
+    array([0.1, 0.1, 0. , 0. ])
+    """
+    plant = frictional_plant(sys)
+    if plant.M is None:
+        raise ModelError("rigid_translation needs a plant with states [q; qdot]; "
+                         "give final_state explicitly instead")
+    d = finite_scalar(distance, "distance")
+    n = plant.npositions
+    return np.r_[np.full(n, d), np.zeros(n)]
+
+
+def _bounds(umax, umin, positive):
+    umax = finite_scalar(umax, "umax", positive=True)
+    if positive:
+        if umin not in (None, 0, 0.0):
+            raise CtrlfricError("positive=True sets umin = 0; do not pass umin as well")
+        umin = 0.0
+    umin = -umax if umin is None else finite_scalar(umin, "umin")
+    if umin >= umax:
+        raise CtrlfricError(f"umin ({umin}) must be smaller than umax ({umax})")
+    return umin, umax
+
+
+def _friction(friction):
+    if friction is None:
+        return None
+    if not isinstance(friction, Friction):
+        raise ModelError(f"friction must be a ctrlfric.Friction or None, got {friction!r}")
+    return None if friction.is_zero else friction
+
+
+def _rigid_time(plant, length, umin, umax, coulomb):
+    """Rigid-body bang-bang time: a lower estimate used to start the search."""
+    accel = umax - coulomb
+    decel = coulomb - umin
+    if decel <= 0:
+        decel = accel
+    return float(np.sqrt(2 * length * plant.total_mass * (1 / accel + 1 / decel)))
+
+
+def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=None,
+                        friction=None, positive=False, num_samples=None, xf=None, x0=None,
+                        solver=None, tf_rtol=None, velocity_epsilon=None,
+                        breakaway_margin=None, max_lp_solves=None):
+    """Minimum-time rest-to-rest input by linear programming (Eqs. 4-16).
+
+    The input is sampled on ``N`` equal intervals (zero-order hold).  With
+    friction, the frictional body's velocity is kept at least ``eps`` at the
+    samples (Eq. 10), which makes the friction the constant bias ``f_c`` of
+    Eq. (4); the first input breaks the body away (Eq. 11).  Without friction
+    the same call solves the classic time-optimal LP.  The smallest ``t_f`` is
+    searched with ``N`` fixed.
+
+    Parameters
+    ----------
+    sys : control.StateSpace or MassSpringChain
+        Continuous plant whose single input enters one velocity equation
+        (friction is collocated with the input).
+    final_state : array_like
+        Target state ``x(t_f)`` (alias ``xf``); see :func:`rigid_translation`.
+    initial_state : array_like or 0, optional
+        Initial state (alias ``x0``); 0 is rest at the origin.
+    umax : float
+        Largest input force ``u^p`` (Eq. 13).
+    umin : float, optional
+        Smallest input force; default ``-umax`` (Eq. 13).
+    friction : Friction, optional
+        Static and Coulomb friction on the input's body; None is frictionless.
+    positive : bool, optional
+        Positive-pulse design: inputs only in the direction of motion,
+        ``0 <= u <= umax`` (Eq. 16).
+    num_samples : int, optional
+        ``N``; default ``config.defaults['design.num_samples']`` (400).
+    solver : {'clarabel', 'highs'}, optional
+        LP backend (:mod:`ctrlfric.lpsolvers`).
+    tf_rtol : float, optional
+        Relative tolerance of the minimum-time search (default 1e-7).
+    velocity_epsilon : float, optional
+        ``eps`` of Eq. (10) relative to ``L / T`` (``L`` the move length,
+        ``T`` the rigid-body time); default 1e-6.
+    breakaway_margin : float, optional
+        ``eps`` of Eq. (11) relative to ``max|u|``; default 1e-6.
+    max_lp_solves : int, optional
+        Budget of LP solves for the search (default 80).
+
+    Returns
+    -------
+    DesignResult
+        ``tf`` exceeds the sampled minimum time by at most ``tf_rtol * tf``;
+        the LP rows are solved to an absolute tolerance of 1e-10 on states
+        scaled by ``L`` and ``L / T`` and inputs scaled by ``max|u|``, so
+        the final-state error of the returned input (independently
+        propagated) is about 1e-8 of the move length whatever its size.
+        ``success`` is False (with a :class:`VerificationWarning`) when the
+        independent checks fail.
+
+    Raises
+    ------
+    ModelError, NonCollocatedError
+        Bad plant or friction.
+    CtrlfricError
+        Bad bounds, states or sample count; ``umax`` not above the static
+        friction.
+    InfeasibleError
+        No final time in the searched range reaches the target.
+
+    Notes
+    -----
+    A move in the negative direction is solved as the mirrored positive move.
+    Where the LP holds the body at ``eps`` (stiction) the equivalent input of
+    Eq. (15) is formed; it is the input that the nonlinear verification runs.
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> sys = cf.mass_spring_chain([1, 1], 1.0)
+    >>> res = cf.design_rest_to_rest(sys, [1, 1, 0, 0], umax=1, num_samples=200)
+    >>> round(res.tf, 2), len(res.switch_times)
+    (4.22, 3)
+    """
+    if xf is not None:
+        final_state = xf
+    if x0 is not None:
+        initial_state = x0
+    started = _time.perf_counter()
+    plant = frictional_plant(sys)
+    sysobj = sys.statespace() if hasattr(sys, "statespace") else sys
+    if final_state is None:
+        raise CtrlfricError("give final_state (or xf), e.g. cf.rigid_translation(sys, 0.1)")
+    xf_ = state_vector(final_state, plant.nstates, "final_state")
+    x0_ = state_vector(initial_state, plant.nstates, "initial_state")
+    N = sample_count(get("design.num_samples", num_samples))
+    umin, umax = _bounds(umax, umin, positive)
+    friction = _friction(friction)
+    solver = get("design.solver", solver)
+    coulomb = friction.coulomb if friction else 0.0
+
+    pos = plant.position_index
+    direction = 1.0
+    if pos is not None and xf_[pos] < x0_[pos]:
+        direction = -1.0
+    if friction is not None:
+        if pos is not None and xf_[pos] == x0_[pos]:
+            raise CtrlfricError("with friction the input's body must move: its velocity is "
+                                "kept positive, so it cannot return to its start")
+        if direction * x0_[plant.velocity_index] < 0:
+            raise CtrlfricError("the frictional body initially moves against the manoeuvre; "
+                                "the positive-velocity LP cannot start from there")
+    # mirrored (positive-direction) problem
+    if positive:
+        lo, hi = 0.0, umax
+    else:
+        lo, hi = (umin, umax) if direction > 0 else (-umax, -umin)
+    if friction is not None and hi <= friction.static:
+        raise CtrlfricError(f"the largest force in the direction of motion ({hi:g}) must "
+                            f"exceed the static friction ({friction.static:g}), or the "
+                            "body can never break away; raise umax")
+    x0m, xfm = direction * x0_, direction * xf_
+    if plant.M is not None:
+        n = plant.npositions
+        length = float(np.max(np.abs(xf_[:n] - x0_[:n])))
+    else:
+        length = float(np.max(np.abs(xf_ - x0_)))
+    if length == 0:
+        raise CtrlfricError("initial_state and final_state must differ")
+    move = abs(xf_[pos] - x0_[pos]) if pos is not None and xf_[pos] != x0_[pos] else length
+    T = _rigid_time(plant, move, lo, hi, coulomb)
+    lp = RestToRestLP(plant, x0m, xfm, lo, hi,
+                      coulomb=coulomb if friction else None,
+                      static=friction.static if friction else None, time_scale=T,
+                      velocity_epsilon=get("design.velocity_epsilon", velocity_epsilon),
+                      breakaway_margin=get("design.breakaway_margin", breakaway_margin),
+                      solver=solver, tol=get("design.solver_tol"))
+    rtol = get("design.tf_rtol", tf_rtol)
+    search = minimum_time(lp, N, T, rtol=rtol, coarse_samples=get("design.coarse_samples"),
+                          max_lp_solves=get("design.max_lp_solves", max_lp_solves))
+    tf = search.tf
+    solution, lp_solves = None, search.lp_solves
+    for _ in range(4):
+        lp_solves += 1
+        try:
+            solution = lp.solve(tf, N, exact=True)
+            break
+        except InfeasibleError:
+            tf *= 1 + 10 * rtol
+    if solution is None:
+        raise InfeasibleError(f"the exact LP failed near the minimum time {search.tf:.6g} s "
+                              f"(N = {N}); try solver='highs' or another num_samples")
+    velocity = solution.states[plant.velocity_index]
+    if friction is not None:
+        stuck, arriving = stuck_intervals(velocity, lp.velocity_floor,
+                                          get("equivalent.stuck_tolerance") * length / T)
+        u_eq = equivalent_control(solution.inputs, stuck, friction.static, friction.coulomb,
+                                  arriving)
+    else:
+        stuck = np.zeros(N, dtype=bool)
+        u_eq = solution.inputs.copy()
+    design_seconds = _time.perf_counter() - started
+
+    t_grid = np.linspace(0.0, tf, N + 1)
+    u_raw = direction * solution.inputs
+    u_eq = direction * u_eq
+    states = direction * solution.states
+    umin, umax = sorted((direction * lo, direction * hi))
+    checked = _time.perf_counter()
+    verification = verify_input(plant, sysobj, friction, t_grid, u_raw, u_eq, x0_, xf_,
+                                umin, umax, direction=direction)
+    verify_seconds = _time.perf_counter() - checked
+    return DesignResult.build(
+        sys=sysobj, plant=plant, friction=friction, tf=tf, num_samples=N, time=t_grid,
+        inputs=u_raw, inputs_equivalent=u_eq, states=states, stuck=stuck,
+        initial_state=x0_, final_state=xf_, umin=umin, umax=umax, positive=positive,
+        direction=direction, search=search, lp_solves=lp_solves,
+        design_seconds=design_seconds, verify_seconds=verify_seconds,
+        verification=verification, solver=solver, solver_status=solution.solver_status,
+        tf_lower=search.lower, velocity_epsilon=lp.velocity_floor)

@@ -1,0 +1,81 @@
+"""Equivalent control during stiction (paper Section 3, Eq. 15)."""
+
+import numpy as np
+
+__all__ = ["equivalent_control", "stuck_intervals"]
+
+
+def stuck_intervals(frictional_velocity, velocity_floor, tolerance):
+    """Mask of sample intervals on which the LP holds the body at ``eps``.
+
+    Interval ``k`` (between samples ``k`` and ``k + 1``) is stuck when the LP
+    velocity at both ends is at most ``velocity_floor + tolerance``: the
+    velocity constraint of Eq. (10) is active and the body only creeps at
+    ``eps``.  The first interval, where the body breaks away (Eq. 11), and the
+    intervals ending at the final rest are judged the same way.
+
+    The *arrival* interval, at whose end the body first reaches ``eps``, is
+    returned separately: the LP spends part of it sliding and part of it
+    holding the body, a mix that the sampled model cannot split.
+
+    Parameters
+    ----------
+    frictional_velocity : ndarray, shape (N + 1,)
+        LP velocity of the frictional body at the samples.
+    velocity_floor, tolerance : float
+
+    Returns
+    -------
+    stuck, arriving : ndarray of bool, shape (N,)
+    """
+    v = np.asarray(frictional_velocity, dtype=float)
+    low = v <= velocity_floor + tolerance
+    return low[:-1] & low[1:], ~low[:-1] & low[1:]
+
+
+def equivalent_control(inputs, stuck, static, coulomb, arriving=None):
+    """Equivalent input of Eq. (15) for the positive-direction problem.
+
+    While the body is stuck Coulomb friction does not act, so it is removed
+    from the LP input, and where the remaining force needed to stay stuck lies
+    within the stiction band the input is switched off::
+
+        u_eq,k = 0           if stuck and f_c - f_s < u_k < f_c + f_s
+        u_eq,k = u_k - f_c   if stuck otherwise
+        u_eq,k = u_k         while sliding
+
+    In an arrival interval (the body comes to rest during it) an input inside
+    the stiction band is switched off too: friction alone stops the body and
+    holds it; other arrival inputs are kept.
+
+    Parameters
+    ----------
+    inputs : ndarray, shape (N,)
+        LP input samples.
+    stuck : ndarray of bool, shape (N,)
+        Stuck intervals (:func:`stuck_intervals`).
+    static, coulomb : float
+        Friction forces ``f_s`` and ``f_c``.
+    arriving : ndarray of bool, shape (N,), optional
+        Arrival intervals (:func:`stuck_intervals`).
+
+    Returns
+    -------
+    ndarray, shape (N,)
+
+    Examples
+    --------
+    >>> import numpy as np, ctrlfric as cf
+    >>> cf.equivalent_control(np.array([500., 100., 300., -500.]),
+    ...                       np.array([False, True, True, False]), 137, 111)
+    array([ 500.,    0.,  189., -500.])
+    """
+    u = np.asarray(inputs, dtype=float).copy()
+    stuck = np.asarray(stuck, dtype=bool)
+    u[stuck] -= coulomb
+    in_band = stuck & (np.abs(u) < static)
+    u[in_band] = 0.0
+    if arriving is not None:
+        arriving = np.asarray(arriving, dtype=bool) & ~stuck
+        u[arriving & (np.abs(u - coulomb) < static)] = 0.0
+    return u

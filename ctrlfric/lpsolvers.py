@@ -1,0 +1,128 @@
+"""Backends that solve a linear program in one standard form.
+
+The form is::
+
+    minimize    c @ x
+    subject to  A_eq @ x == b_eq,   A_ub @ x <= b_ub,   lb <= x <= ub
+
+with sparse matrices.  Two backends are provided:
+
+``"clarabel"``
+    The interior-point solver Clarabel, called directly (it is installed with
+    cvxpy).  Fast on the banded problems of :mod:`ctrlfric.lp`; its solutions
+    are accurate to the absolute tolerance ``tol`` on the scaled rows.
+``"highs"``
+    HiGHS through :func:`scipy.optimize.linprog` (dual simplex).  Slower, but
+    its solutions are vertices, which gives exactly bang-bang inputs; useful
+    as an independent check of the first.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from .exceptions import SolverError
+
+__all__ = ["LinearProgram", "LPOutcome", "solve_lp", "SOLVERS"]
+
+SOLVERS = ("clarabel", "highs")
+
+
+@dataclass
+class LinearProgram:
+    """A linear program in the standard form of this module."""
+
+    c: np.ndarray
+    A_eq: sp.spmatrix
+    b_eq: np.ndarray
+    A_ub: sp.spmatrix
+    b_ub: np.ndarray
+    lb: np.ndarray
+    ub: np.ndarray
+
+
+@dataclass
+class LPOutcome:
+    """What a backend reports: ``status`` is 'optimal', 'infeasible' or 'failed'."""
+
+    status: str
+    x: np.ndarray | None
+    objective: float
+    message: str
+    iterations: int
+
+
+def _solve_clarabel(lp, tol):
+    import clarabel
+
+    n = lp.c.size
+    eye = sp.identity(n, format="csr")
+    finite_ub = np.flatnonzero(np.isfinite(lp.ub))
+    finite_lb = np.flatnonzero(np.isfinite(lp.lb))
+    fixed = np.intersect1d(finite_ub, finite_lb)
+    fixed = fixed[lp.ub[fixed] == lp.lb[fixed]]
+    ub_only = np.setdiff1d(finite_ub, fixed)
+    lb_only = np.setdiff1d(finite_lb, fixed)
+    A = sp.vstack([lp.A_eq, eye[fixed], lp.A_ub, eye[ub_only], -eye[lb_only]], format="csc")
+    b = np.concatenate([lp.b_eq, lp.ub[fixed], lp.b_ub, lp.ub[ub_only], -lp.lb[lb_only]])
+    nzero = lp.A_eq.shape[0] + fixed.size
+    cones = [clarabel.ZeroConeT(nzero), clarabel.NonnegativeConeT(A.shape[0] - nzero)]
+    settings = clarabel.DefaultSettings()
+    settings.verbose = False
+    settings.tol_feas = tol
+    settings.tol_gap_abs = tol
+    settings.tol_gap_rel = tol
+    settings.max_iter = 100
+    solver = clarabel.DefaultSolver(sp.csc_matrix((n, n)), np.asarray(lp.c, float), A, b,
+                                    cones, settings)
+    sol = solver.solve()
+    status = str(sol.status)
+    if status in ("Solved", "AlmostSolved"):
+        return LPOutcome("optimal", np.asarray(sol.x), float(sol.obj_val), status,
+                         sol.iterations)
+    if "Infeasible" in status:
+        return LPOutcome("infeasible", None, np.inf, status, sol.iterations)
+    return LPOutcome("failed", None, np.nan, status, sol.iterations)
+
+
+def _solve_highs(lp, tol):
+    from scipy.optimize import linprog
+
+    res = linprog(lp.c, A_ub=lp.A_ub if lp.A_ub.shape[0] else None,
+                  b_ub=lp.b_ub if lp.A_ub.shape[0] else None,
+                  A_eq=lp.A_eq, b_eq=lp.b_eq, bounds=np.column_stack([lp.lb, lp.ub]),
+                  method="highs-ds",
+                  options={"primal_feasibility_tolerance": tol,
+                           "dual_feasibility_tolerance": tol})
+    if res.status == 0:
+        return LPOutcome("optimal", res.x, float(res.fun), res.message, int(res.nit))
+    if res.status == 2:
+        return LPOutcome("infeasible", None, np.inf, res.message, int(res.nit))
+    return LPOutcome("failed", None, np.nan, res.message, int(res.nit))
+
+
+def solve_lp(lp, solver="clarabel", tol=1e-9):
+    """Solve ``lp`` with the named backend.
+
+    Parameters
+    ----------
+    lp : LinearProgram
+    solver : {'clarabel', 'highs'}
+    tol : float
+        Absolute feasibility and optimality tolerance on the (scaled) rows.
+
+    Returns
+    -------
+    LPOutcome
+
+    Raises
+    ------
+    SolverError
+        Unknown solver name.
+    """
+    if solver == "clarabel":
+        return _solve_clarabel(lp, tol)
+    if solver == "highs":
+        return _solve_highs(lp, tol)
+    raise SolverError(f"unknown LP solver {solver!r}; choose one of {SOLVERS}")

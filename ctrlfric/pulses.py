@@ -1,0 +1,292 @@
+"""Piecewise-constant inputs described by switch times and amplitudes.
+
+Input-shaping tools describe a command by its switch times and amplitudes;
+:class:`PulseSequence` does the same for ctrlfric's designs (paper Section 4:
+"the control profile is characterized by consecutive pulses").
+"""
+
+import json
+
+import numpy as np
+
+from .exceptions import CtrlfricError
+from .validation import finite_array
+
+__all__ = ["PulseSequence", "BANG", "OFF", "COMPENSATION"]
+
+BANG, OFF, COMPENSATION = "bang", "off", "compensation"
+
+
+class PulseSequence:
+    """A piecewise-constant input ``u(t)``.
+
+    Parameters
+    ----------
+    breakpoints : array_like
+        Increasing times ``t_0 < t_1 < ... < t_m``; ``t_0`` is the start and
+        ``t_m`` the end (``tf``).
+    amplitudes : array_like
+        ``m`` values; ``amplitudes[i]`` holds on ``[t_i, t_{i+1})``.
+    kinds : sequence of str, optional
+        Kind of each piece: ``'bang'`` (at an input bound), ``'off'`` (zero)
+        or ``'compensation'`` (holding a stuck body, Section 3).  Inferred
+        from the amplitudes when omitted (nonzero is ``'bang'``).
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> p = cf.PulseSequence([0, 1, 2, 3], [1.0, -1.0, 1.0])
+    >>> p.switch_times, p.durations, p.tf
+    (array([1., 2.]), array([1., 1., 1.]), 3.0)
+    >>> p([0.5, 1.5, 4.0])
+    array([ 1., -1.,  0.])
+    """
+
+    def __init__(self, breakpoints, amplitudes, kinds=None):
+        t = finite_array(breakpoints, "breakpoints", ndim=1)
+        a = finite_array(amplitudes, "amplitudes", ndim=1)
+        if t.size < 2 or np.any(np.diff(t) <= 0):
+            raise CtrlfricError("breakpoints must be increasing, with at least two entries")
+        if a.size != t.size - 1:
+            raise CtrlfricError(f"amplitudes must have len(breakpoints) - 1 = {t.size - 1} "
+                                f"entries, got {a.size}")
+        if kinds is None:
+            kinds = [OFF if v == 0 else BANG for v in a]
+        kinds = list(kinds)
+        if len(kinds) != a.size or not set(kinds) <= {BANG, OFF, COMPENSATION}:
+            raise CtrlfricError("kinds must give 'bang', 'off' or 'compensation' per piece")
+        self.breakpoints, self.amplitudes, self.kinds = t, a, kinds
+
+    # ---- description ------------------------------------------------------
+    @property
+    def tf(self):
+        """End time."""
+        return float(self.breakpoints[-1])
+
+    @property
+    def durations(self):
+        """Length of every piece."""
+        return np.diff(self.breakpoints)
+
+    def segments(self):
+        """Pieces merged into segments: list of (start, end, kind, amplitudes).
+
+        Consecutive compensation pieces form one segment; bang and off
+        pieces are segments of their own.
+        """
+        out = []
+        for i, kind in enumerate(self.kinds):
+            t0, t1, a = self.breakpoints[i], self.breakpoints[i + 1], self.amplitudes[i]
+            if out and kind == COMPENSATION and out[-1][2] == COMPENSATION:
+                out[-1] = (out[-1][0], t1, kind, out[-1][3] + [a])
+            else:
+                out.append((t0, t1, kind, [a]))
+        return [(float(s), float(e), k, np.asarray(v)) for s, e, k, v in out]
+
+    @property
+    def switch_times(self):
+        """Times at which one segment ends and the next begins."""
+        return np.array([seg[0] for seg in self.segments()[1:]])
+
+    def pulses(self):
+        """Nonzero segments as a list of ``{'start', 'end', 'amplitude'}`` dicts.
+
+        A compensation segment's amplitude is its mean value.
+        """
+        return [{"start": s, "end": e, "amplitude": float(np.mean(v)), "kind": k}
+                for s, e, k, v in self.segments() if k != OFF]
+
+    def count(self, kind=None):
+        """Number of segments, or of segments of one ``kind``."""
+        return sum(1 for seg in self.segments() if kind is None or seg[2] == kind)
+
+    # ---- evaluation -------------------------------------------------------
+    def __call__(self, t):
+        """Value at time(s) ``t``; zero outside ``[t_0, t_m)``."""
+        t = np.asarray(t, dtype=float)
+        idx = np.searchsorted(self.breakpoints, t, side="right") - 1
+        inside = (idx >= 0) & (idx < self.amplitudes.size)
+        out = np.where(inside, self.amplitudes[np.clip(idx, 0, self.amplitudes.size - 1)], 0.0)
+        return out if out.ndim else float(out)
+
+    def sample(self, num_samples=None, time=None):
+        """Zero-order-hold samples: the average of ``u`` over each interval.
+
+        Parameters
+        ----------
+        num_samples : int, optional
+            Uniform grid of ``num_samples`` intervals on ``[t_0, t_m]``.
+        time : array_like, optional
+            Any increasing grid instead.
+
+        Returns
+        -------
+        time, values : ndarray
+            Grid (``N + 1`` points) and the ``N`` interval averages.
+        """
+        if time is None:
+            if num_samples is None:
+                raise CtrlfricError("give num_samples or time")
+            time = np.linspace(self.breakpoints[0], self.tf, int(num_samples) + 1)
+        time = finite_array(time, "time", ndim=1)
+        return time, np.diff(self.integral(time)) / np.diff(time)
+
+    def integral(self, t):
+        """Integral of ``u`` from ``t_0`` to ``t``."""
+        t = np.asarray(t, dtype=float)
+        cum = np.r_[0.0, np.cumsum(self.amplitudes * self.durations)]
+        tc = np.clip(t, self.breakpoints[0], self.tf)
+        idx = np.clip(np.searchsorted(self.breakpoints, tc, side="right") - 1, 0,
+                      self.amplitudes.size - 1)
+        return cum[idx] + self.amplitudes[idx] * (tc - self.breakpoints[idx])
+
+    # ---- conversions --------------------------------------------------------
+    @classmethod
+    def from_samples(cls, time, values, umin, umax, rtol=1e-4):
+        """Group LP samples into bang, off and compensation segments.
+
+        Samples within ``rtol * max(|umin|, |umax|)`` of a bound are bang, of
+        zero off, others compensation.  A single sample between two different
+        bang/off levels is a switch that fell between samples: it is replaced
+        by the two levels, switching at the time that keeps the sample's
+        impulse (so the input's integral is unchanged).
+
+        Parameters
+        ----------
+        time : array_like, shape (N + 1,)
+        values : array_like, shape (N,)
+        umin, umax : float
+        rtol : float
+
+        Returns
+        -------
+        PulseSequence
+
+        Examples
+        --------
+        >>> import ctrlfric as cf
+        >>> p = cf.PulseSequence.from_samples([0, 1, 2, 3, 4], [1, 1, 0.5, -1], -1, 1)
+        >>> p.switch_times, p.amplitudes
+        (array([2.75]), array([ 1., -1.]))
+        """
+        t = finite_array(time, "time", ndim=1)
+        u = finite_array(values, "values", ndim=1)
+        if u.size != t.size - 1:
+            raise CtrlfricError("values must have one entry per interval of time")
+        tol = rtol * max(abs(umin), abs(umax))
+        levels = {"max": umax, "min": umin, "off": 0.0}
+        cls_ = []
+        for v in u:
+            if abs(v) <= tol:
+                cls_.append("off")
+            elif abs(v - umax) <= tol:
+                cls_.append("max")
+            elif abs(v - umin) <= tol:
+                cls_.append("min")
+            else:
+                cls_.append("mid")
+        runs = []  # [class, first, last]
+        for k, c in enumerate(cls_):
+            if runs and runs[-1][0] == c and c != "mid":
+                runs[-1][2] = k
+            elif runs and runs[-1][0] == c == "mid":
+                runs[-1][2] = k
+            else:
+                runs.append([c, k, k])
+        bps, amps, kinds = [t[0]], [], []
+
+        def add(end, amp, kind):
+            if end > bps[-1]:
+                bps.append(end)
+                amps.append(amp)
+                kinds.append(kind)
+
+        for i, (c, first, last) in enumerate(runs):
+            if c != "mid":
+                add(t[last + 1], float(np.mean(u[first:last + 1])), OFF if c == "off" else BANG)
+                if c == "off":
+                    amps[-1] = 0.0
+                continue
+            prev = runs[i - 1][0] if i > 0 else None
+            nxt = runs[i + 1][0] if i + 1 < len(runs) else None
+            if first == last and prev not in (None, "mid") and nxt not in (None, "mid") \
+                    and prev != nxt:
+                a = amps[-1]
+                b = float(np.mean(u[runs[i + 1][1]:runs[i + 1][2] + 1])) if nxt != "off" else 0.0
+                frac = min(max((u[first] - b) / (a - b), 0.0), 1.0)
+                bps[-1] = t[first] + frac * (t[first + 1] - t[first])  # the switch time
+                continue
+            for k in range(first, last + 1):
+                add(t[k + 1], float(u[k]), COMPENSATION)
+        # merge neighbours of equal kind and amplitude created by the splits
+        out_b, out_a, out_k = [bps[0]], [], []
+        for j in range(len(amps)):
+            if out_a and kinds[j] != COMPENSATION and out_k[-1] == kinds[j] \
+                    and abs(out_a[-1] - amps[j]) <= tol:
+                w0 = out_b[-1] - out_b[-2]
+                w1 = bps[j + 1] - bps[j]
+                out_a[-1] = (out_a[-1] * w0 + amps[j] * w1) / (w0 + w1)
+                out_b[-1] = bps[j + 1]
+            else:
+                out_a.append(amps[j])
+                out_k.append(kinds[j])
+                out_b.append(bps[j + 1])
+        return cls(out_b, out_a, out_k)
+
+    def to_dict(self):
+        """JSON-ready dict (see :meth:`from_dict`)."""
+        return {"breakpoints": self.breakpoints.tolist(), "amplitudes": self.amplitudes.tolist(),
+                "kinds": list(self.kinds)}
+
+    @classmethod
+    def from_dict(cls, data):
+        """Inverse of :meth:`to_dict`."""
+        try:
+            return cls(data["breakpoints"], data["amplitudes"], data.get("kinds"))
+        except (KeyError, TypeError) as err:
+            raise CtrlfricError(f"not a PulseSequence dict: {err}") from None
+
+    def to_json(self):
+        """JSON string; ``PulseSequence.from_json(p.to_json()) == p``."""
+        return json.dumps(self.to_dict())
+
+    @classmethod
+    def from_json(cls, text):
+        """Inverse of :meth:`to_json`."""
+        return cls.from_dict(json.loads(text))
+
+    def __eq__(self, other):
+        if not isinstance(other, PulseSequence):
+            return NotImplemented
+        return (np.array_equal(self.breakpoints, other.breakpoints)
+                and np.array_equal(self.amplitudes, other.amplitudes)
+                and self.kinds == other.kinds)
+
+    def __len__(self):
+        return self.amplitudes.size
+
+    def table(self):
+        """Printable table of the segments."""
+        lines = [f"{'start (s)':>12} {'end (s)':>12} {'width (s)':>12} {'u (N)':>10}  kind"]
+        for s, e, k, v in self.segments():
+            amp = f"{np.mean(v):10.4g}" if k != COMPENSATION else f"{np.mean(v):9.4g}~"
+            lines.append(f"{s:12.6f} {e:12.6f} {e - s:12.6f} {amp}  {k}")
+        return "\n".join(lines)
+
+    def __repr__(self):
+        return (f"PulseSequence({self.count()} segments, {len(self)} pieces, "
+                f"tf={self.tf:.6g}, switch_times={np.round(self.switch_times, 6).tolist()})")
+
+    __str__ = table
+
+    def plot(self, ax=None, **kwargs):
+        """Draw the input as a step line; return the axes."""
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            _, ax = plt.subplots()
+        ax.step(self.breakpoints, np.r_[self.amplitudes, self.amplitudes[-1]], where="post",
+                **kwargs)
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel("input u (N)")
+        return ax

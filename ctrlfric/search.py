@@ -1,0 +1,178 @@
+"""Search of the minimum final time for a fixed sample count.
+
+The reach value ``phi(t_f)`` of :class:`ctrlfric.lp.RestToRestLP` rises
+through 1 at the minimum final time.  The search
+
+1. brackets the root on a coarse grid (few samples, cheap LPs) starting from
+   the rigid-body estimate and doubling or halving;
+2. brackets it again with the requested ``N``, starting from the coarse root;
+3. narrows the bracket by regula falsi with the Anderson-Bjorck correction and
+   a guard step, until ``(hi - lo) <= rtol * hi``, where ``phi(lo) < 1 + margin``
+   and ``phi(hi) >= 1 + margin`` were both computed, not extrapolated.
+
+The design is then taken at ``hi``: the reported ``t_f`` exceeds the sampled
+minimum by at most ``rtol * t_f``.
+"""
+
+from dataclasses import dataclass, field
+
+from .exceptions import InfeasibleError
+
+__all__ = ["MinimumTimeSearch", "minimum_time"]
+
+#: reach margin: phi(hi) >= 1 + margin leaves room for the exact LP at hi
+REACH_MARGIN = 1e-7
+
+
+@dataclass
+class MinimumTimeSearch:
+    """Record of a minimum-time search.
+
+    Attributes
+    ----------
+    tf : float
+        Smallest final time found feasible (the bracket's upper end).
+    lower : float
+        Largest final time found infeasible.
+    solution : SampledSolution
+        Reach LP solution at ``tf``.
+    lp_solves : int
+        Number of LPs solved, coarse and fine.
+    history : list of (N, tf, phi)
+    """
+
+    tf: float
+    lower: float
+    solution: object
+    lp_solves: int
+    history: list = field(default_factory=list)
+
+
+class _Counter:
+    def __init__(self, lp, budget):
+        self.lp, self.budget, self.count, self.history = lp, budget, 0, []
+
+    def __call__(self, tf, N):
+        if self.count >= self.budget:
+            raise InfeasibleError(f"the minimum-time search used its budget of "
+                                  f"{self.budget} LPs without converging; raise "
+                                  "max_lp_solves or loosen tf_rtol")
+        self.count += 1
+        sol = self.lp.solve(tf, N)
+        self.history.append((N, tf, sol.phi))
+        return sol.phi - 1.0 - REACH_MARGIN, sol
+
+
+def _bracket(g, N, guess, tf_max):
+    """Find lo < hi with g(lo) < 0 <= g(hi) by doubling or halving from guess."""
+    tf = guess
+    val, sol = g(tf, N)
+    if val >= 0:
+        hi, ghi, shi = tf, val, sol
+        for _ in range(60):
+            tf = hi / 2
+            val, sol = g(tf, N)
+            if val < 0:
+                return tf, val, hi, ghi, shi
+            hi, ghi, shi = tf, val, sol
+        raise InfeasibleError("the manoeuvre appears feasible at any final time; "
+                              "check that initial_state and final_state differ")
+    lo, glo = tf, val
+    while True:
+        tf = 2 * lo
+        if tf > tf_max:
+            raise InfeasibleError(
+                f"the target cannot be reached with t_f up to {tf_max:.4g} s "
+                f"(searched from {guess:.4g} s, N = {N}); check the input bounds, "
+                "the friction and the final state")
+        val, sol = g(tf, N)
+        if val >= 0:
+            return lo, glo, tf, val, sol
+        lo, glo = tf, val
+
+
+def _narrow(g, N, lo, glo, hi, ghi, shi, rtol):
+    """Anderson-Bjorck regula falsi on [lo, hi] until hi - lo <= rtol * hi."""
+    side = 0
+    while hi - lo > rtol * hi:
+        guard = 0.4 * rtol * hi
+        x = hi - ghi * (hi - lo) / (ghi - glo)
+        x = min(max(x, lo + guard), hi - guard)
+        val, sol = g(x, N)
+        if val >= 0:
+            m = 1 - val / ghi
+            hi, ghi, shi = x, val, sol
+            if side == 1:
+                glo *= m if m > 0 else 0.5
+            side = 1
+        else:
+            m = 1 - val / glo
+            lo, glo = x, val
+            if side == -1:
+                ghi *= m if m > 0 else 0.5
+            side = -1
+    return lo, hi, shi
+
+
+def minimum_time(lp, num_samples, guess, *, rtol=1e-7, coarse_samples=48,
+                 max_lp_solves=80, tf_max_factor=100.0):
+    """Smallest final time at which the sampled LP reaches the final state.
+
+    Parameters
+    ----------
+    lp : RestToRestLP
+    num_samples : int
+        ``N`` of the design.
+    guess : float
+        Initial estimate of ``t_f`` (for instance the rigid-body time).
+    rtol : float
+        Relative width of the final bracket.
+    coarse_samples : int
+        ``N`` of the coarse pre-search (skipped when ``num_samples`` is not
+        larger).
+    max_lp_solves : int
+        Budget of LP solves.
+    tf_max_factor : float
+        The search gives up above ``tf_max_factor * guess``.
+
+    Returns
+    -------
+    MinimumTimeSearch
+
+    Raises
+    ------
+    InfeasibleError
+        No final time up to ``tf_max_factor * guess`` reaches the target.
+    """
+    g = _Counter(lp, max_lp_solves)
+    tf_max = tf_max_factor * guess
+    if num_samples > 1.5 * coarse_samples:
+        lo, glo, hi, ghi, shi = _bracket(g, coarse_samples, guess, tf_max)
+        lo, hi, _ = _narrow(g, coarse_samples, lo, glo, hi, ghi, shi, 1e-3)
+        start = hi
+        step = 1 + 2.0 / coarse_samples
+        val, sol = g(start, num_samples)
+        if val >= 0:
+            hi, ghi, shi = start, val, sol
+            lo = start / step
+            glo, _ = g(lo, num_samples)
+            while glo >= 0:
+                hi, ghi, shi = lo, glo, _
+                lo = lo / step
+                glo, _ = g(lo, num_samples)
+        else:
+            lo, glo = start, val
+            hi = start * step
+            ghi, shi = g(hi, num_samples)
+            while ghi < 0:
+                if hi > tf_max:
+                    raise InfeasibleError(f"the target cannot be reached with t_f up to "
+                                          f"{tf_max:.4g} s (N = {num_samples})")
+                lo, glo = hi, ghi
+                hi = hi * step
+                ghi, shi = g(hi, num_samples)
+    else:
+        lo, glo, hi, ghi, shi = _bracket(g, num_samples, guess, tf_max)
+    lo, hi, shi = _narrow(g, num_samples, lo, glo, hi, ghi, shi, rtol)
+    return MinimumTimeSearch(tf=hi, lower=lo, solution=shi, lp_solves=g.count,
+                             history=g.history)

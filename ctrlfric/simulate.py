@@ -1,0 +1,326 @@
+"""Nonlinear stick-slip simulation of the frictional plant (paper Eqs. 2-3).
+
+The friction on the frictional body follows Eq. (2) as written:
+
+* sliding (``v != 0``): Coulomb friction ``f_c sgn(v)``;
+* stuck (``v = 0``) while the other forces ``u_s`` (Eq. 3) stay within
+  ``|u_s| <= f_s``: friction balances them and the body stays at rest;
+* breakaway when ``|u_s|`` exceeds ``f_s``: sliding starts in the direction of
+  ``u_s``.  Velocity reversals are allowed.
+
+Each mode is linear and the input is piecewise constant, so between events the
+state is advanced exactly with matrix exponentials of the *continuous* model
+(``method='exact'``, the default).  Events (the velocity reaching zero, the
+stuck body's force reaching ``f_s``) are located by a sign test on sub-steps of
+at most a sixteenth of the shortest natural period, then by Brent's method to
+machine precision.  ``method='ivp'`` integrates the same hybrid model with
+:func:`scipy.integrate.solve_ivp` (DOP853 with event functions) as an
+independent check.  No smoothing (``tanh``) is used.
+"""
+
+from dataclasses import dataclass
+
+import control as ct
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.linalg import expm
+from scipy.optimize import brentq
+
+from .exceptions import CtrlfricError
+from .friction import Friction
+from .plant import frictional_plant
+from .validation import finite_array, state_vector
+
+__all__ = ["simulate_friction", "FrictionResponseData", "STUCK", "SLIDING_POSITIVE",
+           "SLIDING_NEGATIVE"]
+
+STUCK, SLIDING_POSITIVE, SLIDING_NEGATIVE = 0, 1, -1
+
+
+class FrictionResponseData(ct.TimeResponseData):
+    """:class:`control.TimeResponseData` with the stick/slip trace.
+
+    Extra attributes
+    ----------------
+    mode : ndarray of int
+        At each time point: ``0`` stuck, ``+1`` sliding forward, ``-1``
+        sliding backward (after an event the new mode is recorded).
+    events : list of (float, str)
+        Times and kinds (``'stick'``, ``'breakaway'``, ``'reversal'``) of the
+        mode changes.
+    final_state : ndarray
+        State at the last time point.
+    """
+
+    def __init__(self, *args, mode=None, events=None, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.mode = mode
+        self.events = events or []
+        self.final_state = np.asarray(self.x)[:, -1] if self.x is not None else None
+
+    @property
+    def stuck_time(self):
+        """Total time spent stuck (from the time grid)."""
+        t = np.asarray(self.time)
+        return float(np.sum(np.diff(t)[self.mode[:-1] == STUCK]))
+
+
+@dataclass
+class _Modes:
+    """Mode dynamics: sliding uses (A, B), stuck uses (A0, B0)."""
+
+    A: np.ndarray
+    B: np.ndarray
+    A0: np.ndarray
+    B0: np.ndarray
+    vel: int
+    gain: float
+    fc: float
+    fs: float
+
+    def drift(self, mode, u):
+        """Constant forcing of the mode: B (u - f) with friction f of the mode."""
+        if mode == STUCK:
+            return self.B0 * u
+        return self.B * (u - mode * self.fc)
+
+    def matrix(self, mode):
+        return self.A0 if mode == STUCK else self.A
+
+    def applied(self, x, u):
+        """u_s of Eq. (3): the non-friction force on the frictional body."""
+        return self.A[self.vel] @ x / self.gain + u
+
+    def after_zero_velocity(self, x, u):
+        """Mode at an instant of zero velocity (stick, or slide in the force's sense)."""
+        us = self.applied(x, u)
+        if abs(us) <= self.fs:
+            return STUCK
+        return SLIDING_POSITIVE if us > 0 else SLIDING_NEGATIVE
+
+    def monitor(self, mode, x, u):
+        """Event function: positive inside the mode, crossing zero at its end."""
+        if mode == STUCK:
+            return self.fs - abs(self.applied(x, u))
+        return mode * x[self.vel]
+
+
+class _ExactFlow:
+    """Exact affine flows x(t) = Phi(t) x + Gamma(t) b per mode, cached by step."""
+
+    def __init__(self, modes):
+        self.modes = modes
+        self.cache = {}
+        nx = modes.A.shape[0]
+        self.nx = nx
+
+    def propagator(self, mode, tau):
+        key = (mode, tau)
+        hit = self.cache.get(key)
+        if hit is None:
+            nx = self.nx
+            aug = np.zeros((2 * nx, 2 * nx))
+            aug[:nx, :nx] = self.modes.matrix(mode)
+            aug[:nx, nx:] = np.eye(nx)
+            E = expm(aug * tau)
+            hit = (E[:nx, :nx], E[:nx, nx:])
+            if len(self.cache) < 4096:
+                self.cache[key] = hit
+        return hit
+
+    def advance(self, mode, x, u, duration, substep):
+        """Advance until ``duration`` or the mode's event; return (tau, x, ts, xs)."""
+        m = self.modes
+        b = m.drift(mode, u)
+        nsub = max(1, int(np.ceil(duration / substep - 1e-9)))
+        h = duration / nsub
+        Phi, Gam = self.propagator(mode, h)
+        ts, xs = [], []
+        xa, ta = x, 0.0
+        ga = m.monitor(mode, xa, u)
+        for _ in range(nsub):
+            xb = Phi @ xa + Gam @ b
+            tb = ta + h
+            gb = m.monitor(mode, xb, u)
+            if gb <= 0 and not (gb == 0 and ga <= 0):
+                def g(tau, xa=xa):
+                    P, G = self.propagator(mode, tau) if tau > 0 else (np.eye(self.nx), 0 * Gam)
+                    return m.monitor(mode, P @ xa + G @ b, u)
+                if ga <= 0:  # started on the boundary: event at the start
+                    tau = 0.0
+                else:
+                    tau = brentq(g, 0.0, h, xtol=1e-15 * max(h, 1e-300), rtol=1e-15)
+                P, G = self.propagator(mode, tau) if tau > 0 else (np.eye(self.nx), 0 * Gam)
+                self.cache.pop((mode, tau), None)
+                xe = P @ xa + G @ b
+                ts.append(ta + tau)
+                xs.append(xe)
+                return ta + tau, xe, ts, xs
+            ts.append(tb)
+            xs.append(xb)
+            xa, ta, ga = xb, tb, gb
+        return None, xa, ts, xs
+
+
+class _IvpFlow:
+    """The same hybrid model integrated by solve_ivp (independent check)."""
+
+    def __init__(self, modes, rtol=1e-12, atol=1e-16):
+        self.modes, self.rtol, self.atol = modes, rtol, atol
+
+    def advance(self, mode, x, u, duration, substep):
+        m = self.modes
+        A, b = m.matrix(mode), m.drift(mode, u)
+
+        def event(t, y):
+            return m.monitor(mode, y, u)
+
+        event.terminal = True
+        event.direction = -1
+        atol = self.atol * max(float(np.max(np.abs(x))), 1.0)
+        sol = solve_ivp(lambda t, y: A @ y + b, (0.0, duration), x, method="DOP853",
+                        rtol=self.rtol, atol=atol, events=event,
+                        max_step=substep, dense_output=False)
+        ts, xs = list(sol.t[1:]), list(sol.y.T[1:])
+        if sol.status == 1 and sol.t_events[0].size and sol.t_events[0][0] > 0:
+            te = float(sol.t_events[0][0])
+            xe = sol.y_events[0][0]
+            return te, xe, ts, xs
+        return None, sol.y[:, -1], ts, xs
+
+
+def _input_grid(time, inputs):
+    t = finite_array(time, "time", ndim=1)
+    if t.size < 2 or np.any(np.diff(t) <= 0):
+        raise CtrlfricError("time must be an increasing grid with at least two points")
+    u = finite_array(inputs, "inputs").ravel()
+    if u.size == t.size:
+        u = u[:-1]
+    if u.size != t.size - 1:
+        raise CtrlfricError(f"inputs must have len(time) - 1 = {t.size - 1} values "
+                            f"(one per interval) or len(time) = {t.size}, got {u.size}")
+    return t, u
+
+
+def simulate_friction(sys, time, inputs, friction=None, initial_state=0, *, x0=None,
+                      method="exact"):
+    """Simulate the plant with static and Coulomb friction (Eqs. 2-3).
+
+    Parameters
+    ----------
+    sys : control.StateSpace or MassSpringChain
+        Continuous plant with collocated input and friction (see
+        :func:`ctrlfric.design_rest_to_rest`).
+    time : array_like
+        Increasing time grid; the input is held constant on each interval.
+    inputs : array_like
+        One value per interval (``len(time) - 1``), or ``len(time)`` values
+        whose last one is ignored (python-control's zero-order-hold layout).
+    friction : Friction, optional
+        Friction forces; None means frictionless.
+    initial_state : array_like or 0, optional
+        Initial state (alias ``x0``); 0 means rest at the origin.
+    method : {'exact', 'ivp'}
+        Exact piecewise matrix exponentials, or solve_ivp (DOP853).
+
+    Returns
+    -------
+    FrictionResponseData
+        Time points are the grid, the sub-steps and the event times; the
+        ``mode`` trace and the ``events`` list give the stick/slip history.
+
+    Raises
+    ------
+    CtrlfricError
+        Bad grid, inputs or state, or an unknown method.
+
+    Notes
+    -----
+    The exact method is accurate to round-off between events; events are
+    located to machine precision on a sub-step grid of at most a sixteenth of
+    the shortest natural period, so two velocity zeros closer than that can be
+    missed.
+
+    Examples
+    --------
+    >>> import numpy as np, ctrlfric as cf
+    >>> sys = cf.mass_spring_chain([1.0], [])
+    >>> resp = cf.simulate_friction(sys, [0, 1, 3], [2.0, 0.0],
+    ...                             cf.Friction(static=1.5, coulomb=1.0))
+    >>> resp.events[0][1], round(float(resp.events[0][0]), 6)  # v = 1 at t = 1, stops at 2
+    ('stick', 2.0)
+    >>> round(float(resp.final_state[0]), 6)  # 0.5 + 0.5 m
+    1.0
+    """
+    if x0 is not None:
+        initial_state = x0
+    plant = frictional_plant(sys)
+    friction = friction if friction is not None else Friction.none()
+    if not isinstance(friction, Friction):
+        raise CtrlfricError("friction must be a ctrlfric.Friction (or None)")
+    t, u = _input_grid(time, inputs)
+    x = state_vector(initial_state, plant.nstates, "initial_state")
+    vel = plant.velocity_index
+    A0 = plant.A.copy()
+    A0[vel] = 0.0
+    B0 = plant.B.copy()
+    B0[vel] = 0.0
+    modes = _Modes(plant.A, plant.B, A0, B0, vel, plant.input_gain, friction.coulomb,
+                   friction.static)
+    if method == "exact":
+        flow = _ExactFlow(modes)
+    elif method == "ivp":
+        flow = _IvpFlow(modes)
+    else:
+        raise CtrlfricError(f"method must be 'exact' or 'ivp', got {method!r}")
+    eig = np.abs(np.linalg.eigvals(plant.A))
+    wmax = eig.max() if eig.size and eig.max() > 0 else 0.0
+    substep = 2 * np.pi / wmax / 16 if wmax > 0 else np.inf
+
+    if x[vel] != 0:
+        mode = SLIDING_POSITIVE if x[vel] > 0 else SLIDING_NEGATIVE
+    else:
+        mode = modes.after_zero_velocity(x, u[0])
+    times, states, trace, inputs_out, events = [t[0]], [x.copy()], [mode], [u[0]], []
+    for k in range(u.size):
+        tk, uk = t[k], u[k]
+        if mode == STUCK and modes.monitor(STUCK, x, uk) < 0:
+            mode = modes.after_zero_velocity(x, uk)
+            events.append((float(tk), "breakaway"))
+            trace[-1] = mode
+        remaining = t[k + 1] - tk
+        while remaining > 0:
+            tau, x, ts, xs = flow.advance(mode, x, uk, remaining, substep)
+            times.extend(tk + np.asarray(ts))
+            states.extend(xs)
+            inputs_out.extend([uk] * len(ts))
+            trace.extend([mode] * len(ts))
+            if tau is None:
+                break
+            x = np.array(x, dtype=float)
+            if mode == STUCK:
+                new = modes.after_zero_velocity(x, uk)
+                if new == STUCK:  # numerically on the boundary: nudge past it
+                    new = SLIDING_POSITIVE if modes.applied(x, uk) > 0 else SLIDING_NEGATIVE
+                kind = "breakaway"
+            else:
+                x[vel] = 0.0
+                new = modes.after_zero_velocity(x, uk)
+                kind = "stick" if new == STUCK else "reversal"
+            events.append((float(tk + tau), kind))
+            trace[-1] = new
+            mode = new
+            tk, remaining = tk + tau, remaining - tau
+            if remaining <= 1e-14 * (t[-1] - t[0]):
+                break
+        if times[-1] != t[k + 1]:  # guarantee the grid point itself is present
+            times[-1] = t[k + 1]
+    times = np.asarray(times)
+    X = np.asarray(states).T
+    U = np.asarray(inputs_out)
+    sysobj = sys.statespace() if hasattr(sys, "statespace") else sys
+    Y = np.asarray(sysobj.C) @ X + np.asarray(sysobj.D) @ U[None, :]
+    return FrictionResponseData(
+        times, Y, X, U[None, :], issiso=False, output_labels=sysobj.output_labels,
+        state_labels=sysobj.state_labels, input_labels=sysobj.input_labels,
+        title="Stick-slip simulation", mode=np.asarray(trace), events=events)

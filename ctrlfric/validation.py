@@ -1,0 +1,62 @@
+"""Small argument checks shared by the public functions."""
+
+import numbers
+
+import numpy as np
+
+from .exceptions import CtrlfricError
+
+__all__ = []
+
+
+def finite_array(value, name, *, shape=None, ndim=None, error=CtrlfricError):
+    """Return ``value`` as a float array, refusing NaN, inf and bad shapes."""
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise error(f"{name} must be numeric, got {value!r}") from err
+    if ndim is not None and arr.ndim != ndim:
+        raise error(f"{name} must be {ndim}-dimensional, got shape {arr.shape}")
+    if shape is not None and arr.shape != tuple(shape):
+        raise error(f"{name} must have shape {tuple(shape)}, got {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise error(f"{name} contains NaN or inf: {arr!r}; give finite values")
+    return arr
+
+
+def finite_scalar(value, name, *, positive=False, nonnegative=False):
+    """Return ``value`` as a finite float with an optional sign check."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real | np.number):
+        arr = np.asarray(value)
+        if arr.shape != () or not np.issubdtype(arr.dtype, np.number):
+            raise CtrlfricError(f"{name} must be a real number, got {value!r}")
+    x = float(value)
+    if not np.isfinite(x):
+        raise CtrlfricError(f"{name} must be finite, got {x}")
+    if positive and x <= 0:
+        raise CtrlfricError(f"{name} must be positive, got {x}")
+    if nonnegative and x < 0:
+        raise CtrlfricError(f"{name} must be nonnegative, got {x}")
+    return x
+
+
+def state_vector(value, nstates, name):
+    """Return a state vector of length ``nstates``; a scalar 0 means rest at 0."""
+    if np.isscalar(value) and float(value) == 0.0:
+        return np.zeros(nstates)
+    arr = finite_array(value, name).ravel()
+    if arr.size != nstates:
+        raise CtrlfricError(f"{name} must have {nstates} entries (one per state), "
+                            f"got {arr.size}")
+    return arr
+
+
+def sample_count(value, name="num_samples"):
+    """Return an integer sample count >= 2."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral | np.integer):
+        if not (isinstance(value, float) and value.is_integer()):
+            raise CtrlfricError(f"{name} must be an integer, got {value!r}")
+    n = int(value)
+    if n < 2:
+        raise CtrlfricError(f"{name} must be at least 2, got {n}")
+    return n

@@ -1,0 +1,59 @@
+import json
+import subprocess
+import sys
+
+import pytest
+
+from ctrlfric.cli import main
+
+PAPER = ["design", "--masses", "80", "100", "--springs", "111111.1111", "--static", "137",
+         "--coulomb", "111", "--umax", "500"]
+
+
+def run(args, capsys):
+    code = main(args)
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_design_json_fields(capsys):
+    code, out, _ = run(PAPER + ["--distance", "0.1", "--samples", "200", "--json"], capsys)
+    assert code == 0
+    data = json.loads(out)
+    for key in ("tf", "dt", "samples", "u", "u_equivalent", "lp_solves", "design_seconds",
+                "final_state_error", "residual_energy", "switch_times", "pulses"):
+        assert key in data
+    assert data["samples"] == 200 and len(data["u"]) == 200 and len(data["u_equivalent"]) == 200
+    assert data["dt"] * 200 == pytest.approx(data["tf"])
+    assert len(data["switch_times"]) == 3
+
+
+def test_design_summary_positive(capsys):
+    code, out, _ = run(PAPER + ["--distance", "0.001", "--samples", "200", "--positive"], capsys)
+    assert code == 0 and "t_f =" in out and "switch times" in out
+
+
+@pytest.mark.parametrize("extra, match", [
+    (["--distance", "0.1", "--umax", "50"], "never break away"),
+    (["--distance", "0.1", "--samples", "1"], "at least 2"),
+    (["--distance", "0.1", "--static", "10"], "Coulomb"),
+])
+def test_bad_input_one_line_error(capsys, extra, match):
+    code, out, err = run(PAPER + extra, capsys)
+    assert code == 2 and out == ""
+    assert match in err and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+
+
+def test_python_dash_m(tmp_path):
+    proc = subprocess.run([sys.executable, "-m", "ctrlfric", "design", "--masses", "1", "1",
+                           "--springs", "1", "--umax", "1", "--distance", "1", "--samples",
+                           "100", "--json"], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(proc.stdout)["tf"] == pytest.approx(4.2179, abs=0.03)
+
+
+def test_paper_command_writes_figures(tmp_path, capsys):
+    code, out, _ = run(["paper", "--out", str(tmp_path), "--samples", "150"], capsys)
+    assert code == 0
+    assert len(list(tmp_path.glob("*.png"))) == 5
+    assert "Figure 3" in out and "Figure 9" in out

@@ -1,0 +1,91 @@
+"""The stick-slip simulator against closed forms and an independent integrator."""
+
+import numpy as np
+import pytest
+
+import ctrlfric as cf
+
+
+def test_single_mass_closed_form():
+    # u = 2 N for 1 s on 1 kg with f_c = 1: v(1) = 1, x(1) = 0.5;
+    # then friction alone stops it at t = 2, x = 1, and it stays stuck.
+    sys = cf.mass_spring_chain([1.0], [])
+    resp = cf.simulate_friction(sys, [0, 1, 3], [2.0, 0.0], cf.Friction(1.5, 1.0))
+    assert resp.events[0][1] == "stick"
+    assert resp.events[0][0] == pytest.approx(2.0, abs=1e-12)
+    np.testing.assert_allclose(resp.final_state, [1.0, 0.0], atol=1e-12)
+
+
+def test_below_breakaway_stays_stuck():
+    sys = cf.mass_spring_chain([1.0], [])
+    resp = cf.simulate_friction(sys, [0, 1], [1.4], cf.Friction(1.5, 1.0))
+    np.testing.assert_array_equal(resp.final_state, [0.0, 0.0])
+    assert np.all(resp.mode == cf.simulate.STUCK)
+
+
+def test_breakaway_when_force_exceeds_static():
+    sys = cf.mass_spring_chain([2.0], [])
+    resp = cf.simulate_friction(sys, [0, 1], [1.6], cf.Friction(1.5, 1.0))
+    # slides with (1.6 - 1.0) / 2 = 0.3 m/s^2
+    np.testing.assert_allclose(resp.final_state, [0.15, 0.3], rtol=1e-12)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_exact_matches_solve_ivp(seed):
+    rng = np.random.default_rng(seed)
+    sys = cf.mass_spring_chain([1.0, 3.0, 2.0], [10.0, 4.0], dampers=0.1)
+    t = np.linspace(0, 6, 13)
+    u = rng.uniform(-4, 4, 12)
+    fr = cf.Friction(1.3, 1.0)
+    exact = cf.simulate_friction(sys, t, u, fr, method="exact")
+    ivp = cf.simulate_friction(sys, t, u, fr, method="ivp")
+    assert [k for _, k in exact.events] == [k for _, k in ivp.events]
+    np.testing.assert_allclose([e for e, _ in exact.events], [e for e, _ in ivp.events],
+                               atol=1e-8)
+    np.testing.assert_allclose(exact.final_state, ivp.final_state, atol=1e-8)
+    assert len(exact.events) > 0
+
+
+def test_reversal_happens():
+    sys = cf.mass_spring_chain([1.0, 3.0], [10.0])
+    resp = cf.simulate_friction(sys, np.linspace(0, 5, 11), np.r_[3.0, 3.0, np.zeros(8)],
+                                cf.Friction(1.3, 1.0))
+    assert "reversal" in [k for _, k in resp.events]
+
+
+def test_frictionless_matches_forced_response():
+    import control as ct
+
+    sys = cf.mass_spring_chain([1.0, 1.0], 1.0)
+    t = np.linspace(0, 4, 9)
+    u = np.array([1, 1, -1, -1, 1, 1, -1, -1.0])
+    resp = cf.simulate_friction(sys, t, u)
+    ref = ct.forced_response(ct.sample_system(sys, 0.5), t, np.r_[u, 0])
+    np.testing.assert_allclose(resp.final_state, ref.states[:, -1], atol=1e-12)
+
+
+def test_response_is_time_response_data():
+    import control as ct
+
+    sys = cf.mass_spring_chain([1.0, 1.0], 1.0)
+    resp = cf.simulate_friction(sys, [0, 1, 2], [1.0, -1.0], cf.Friction(0.2, 0.1))
+    assert isinstance(resp, ct.TimeResponseData)
+    assert resp.states.shape[0] == 4 and resp.mode.shape == resp.time.shape
+
+
+@pytest.mark.parametrize("time, inputs, match", [
+    ([0, 1], [1, 2, 3], "inputs must have"),
+    ([1, 0], [1], "increasing"),
+    ([0, 1], [np.nan], "NaN"),
+])
+def test_bad_simulation_input(time, inputs, match):
+    sys = cf.mass_spring_chain([1.0], [])
+    with pytest.raises(cf.CtrlfricError, match=match):
+        cf.simulate_friction(sys, time, inputs)
+
+
+def test_residual_energy_closed_form():
+    chain = cf.MassSpringChain([1.0, 2.0], 4.0)
+    assert cf.residual_energy(chain, [0.1, 0, 0, 1], [0, 0, 0, 0]) == pytest.approx(1.02)
+    # rigid translation stores nothing in the spring
+    assert cf.residual_energy(chain, [0.3, 0.3, 0, 0], [0, 0, 0, 0]) == pytest.approx(0.0)
