@@ -1,0 +1,45 @@
+"""Time the paper's two-mass design at several sample counts.
+
+Run: ``python benchmarks/bench_design.py`` (prints N, LP count and seconds).
+Targets on a 2-core machine: <= 0.15 s at N = 400 (t_f to 1e-7 relative),
+<= 3 s at N = 3200.  ``design_seconds`` covers the t_f search, the exact LP
+and the equivalent control, not the verification (reported separately).
+"""
+
+import argparse
+import time
+
+import ctrlfric as cf
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--samples", type=int, nargs="+", default=[400, 1600, 3200])
+    parser.add_argument("--repeat", type=int, default=3)
+    args = parser.parse_args()
+    ex = cf.paper.two_mass_example()
+    sys = ex.sys
+    cases = [(0.1, False), (0.01, False), (0.001, False), (0.001, True), (0.01, True)]
+    cf.design_rest_to_rest(sys, cf.rigid_translation(sys, 0.1), umax=500,
+                           friction=ex.friction, num_samples=50)  # warm-up imports
+    print(f"{'N':>5} {'d (m)':>6} {'input':>8} {'t_f (s)':>12} {'LPs':>4} {'design s':>9} "
+          f"{'verify s':>9} {'total s':>8}")
+    for N in args.samples:
+        for d, positive in cases:
+            best = None
+            for _ in range(args.repeat):
+                t0 = time.perf_counter()
+                res = cf.design_rest_to_rest(sys, cf.rigid_translation(sys, d), umax=500,
+                                             friction=ex.friction, positive=positive,
+                                             num_samples=N)
+                total = time.perf_counter() - t0
+                if best is None or res.design_seconds < best[0].design_seconds:
+                    best = (res, total)
+            res, total = best
+            print(f"{N:>5} {d:>6g} {'positive' if positive else 'bipolar':>8} {res.tf:>12.7f} "
+                  f"{res.lp_solves:>4} {res.design_seconds:>9.3f} {res.verify_seconds:>9.3f} "
+                  f"{total:>8.3f}")
+
+
+if __name__ == "__main__":
+    main()
