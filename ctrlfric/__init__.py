@@ -15,7 +15,9 @@ from .exceptions import (CtrlfricError, InfeasibleError, ModelError, NonCollocat
 from .friction import Friction
 from .pulses import PulseSequence
 from .result import DesignResult
+from .sensitivity import SensitivityModel, augment_sensitivity
 from .simulate import FrictionResponseData, simulate_friction
+from .sweep import residual_energy_plot, residual_energy_sweep
 
 __version__ = "0.1.0"
 
@@ -24,7 +26,8 @@ __all__ = [
     "design_rest_to_rest", "rigid_translation", "DesignResult",
     "equivalent_control", "stuck_intervals",
     "simulate_friction", "FrictionResponseData", "residual_energy",
-    "PulseSequence",
+    "PulseSequence", "augment_sensitivity", "SensitivityModel",
+    "residual_energy_sweep", "residual_energy_plot",
     "CtrlfricError", "ModelError", "NonCollocatedError", "InfeasibleError", "SolverError",
     "VerificationWarning",
     "config", "paper", "plant",

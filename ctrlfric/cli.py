@@ -39,6 +39,11 @@ def _parser():
     d.add_argument("--samples", type=int, default=400, help="number of LP samples N")
     d.add_argument("--positive", action="store_true",
                    help="positive-pulse design, 0 <= u <= umax (Eq. 16)")
+    d.add_argument("--desensitize", default=None, metavar="P",
+                   help="parameters to be insensitive to: k (all springs), k1, m2, c1 "
+                        "or a comma-separated list (Section 5)")
+    d.add_argument("--order", type=int, default=1, choices=[1, 2],
+                   help="sensitivity order with --desensitize (default 1)")
     d.add_argument("--solver", choices=["clarabel", "highs"], default=None)
     d.add_argument("--json", action="store_true", help="print one JSON object")
     p = sub.add_parser("paper", help="reproduce the designs of the paper's Figures 3-9")
@@ -72,7 +77,8 @@ def _design(args, out):
         warnings.simplefilter("ignore")
         res = design_rest_to_rest(sys_, rigid_translation(sys_, args.distance), umax=args.umax,
                                   umin=args.umin, friction=friction, positive=args.positive,
-                                  num_samples=args.samples, solver=args.solver)
+                                  num_samples=args.samples, solver=args.solver,
+                                  desensitize=args.desensitize, sensitivity_order=args.order)
     if args.json:
         out.write(json.dumps(res.to_dict()) + "\n")
     else:

@@ -12,6 +12,7 @@ from .lp import RestToRestLP
 from .plant import frictional_plant
 from .result import DesignResult
 from .search import minimum_time
+from .sensitivity import augment_sensitivity
 from .validation import finite_scalar, sample_count, state_vector
 from .verify import verify_input
 
@@ -79,7 +80,8 @@ def _rigid_time(plant, length, umin, umax, coulomb):
 def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=None,
                         friction=None, positive=False, num_samples=None, xf=None, x0=None,
                         solver=None, tf_rtol=None, velocity_epsilon=None,
-                        breakaway_margin=None, max_lp_solves=None):
+                        breakaway_margin=None, max_lp_solves=None, desensitize=None,
+                        sensitivity_order=1, eliminate_rigid_body=None):
     """Minimum-time rest-to-rest input by linear programming (Eqs. 4-16).
 
     The input is sampled on ``N`` equal intervals (zero-order hold).  With
@@ -120,6 +122,16 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
         ``eps`` of Eq. (11) relative to ``max|u|``; default 1e-6.
     max_lp_solves : int, optional
         Budget of LP solves for the search (default 80).
+    desensitize : str or list of str, optional
+        Parameters to be insensitive to (Section 5): ``'k'`` (every spring,
+        as in the paper), ``'k1'``, ``'m2'``, ``'c1'`` or a comma-separated
+        list.  Their normalised sensitivity states (see
+        :func:`ctrlfric.augment_sensitivity`) must vanish at ``t_f``.
+    sensitivity_order : {1, 2}, optional
+        2 also zeroes the second-order sensitivities (wider band).
+    eliminate_rigid_body : bool, optional
+        Use the paper's reduced sensitivity model (Eqs. 19-20, 24-25);
+        default: wherever it is valid (spring and damper parameters).
 
     Returns
     -------
@@ -203,7 +215,14 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
         raise CtrlfricError("initial_state and final_state must differ")
     move = abs(xf_[pos] - x0_[pos]) if pos is not None and xf_[pos] != x0_[pos] else length
     T = _rigid_time(plant, move, lo, hi, coulomb)
-    lp = RestToRestLP(plant, x0m, xfm, lo, hi,
+    sensitivity, lp_plant, x0_lp, xf_lp, scale, free = None, plant, x0m, xfm, None, ()
+    if desensitize:
+        sensitivity = augment_sensitivity(sys, desensitize, order=sensitivity_order,
+                                          eliminate_rigid_body=eliminate_rigid_body)
+        lp_plant = sensitivity.plant
+        x0_lp, xf_lp = sensitivity.extend(x0m), sensitivity.extend(xfm)
+        scale, free = sensitivity.state_scale, sensitivity.free_final
+    lp = RestToRestLP(lp_plant, x0_lp, xf_lp, lo, hi, state_scale=scale, free_final=free,
                       coulomb=coulomb if friction else None,
                       static=friction.static if friction else None, time_scale=T,
                       velocity_epsilon=get("design.velocity_epsilon", velocity_epsilon),
@@ -238,7 +257,9 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     t_grid = np.linspace(0.0, tf, N + 1)
     u_raw = direction * solution.inputs
     u_eq = direction * u_eq
-    states = direction * solution.states
+    nx = plant.nstates
+    states = direction * solution.states[:nx]
+    sensitivity_states = direction * solution.states[nx:] if sensitivity else None
     umin, umax = sorted((direction * lo, direction * hi))
     checked = _time.perf_counter()
     verification = verify_input(plant, sysobj, friction, t_grid, u_raw, u_eq, x0_, xf_,
@@ -251,4 +272,5 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
         direction=direction, search=search, lp_solves=lp_solves,
         design_seconds=design_seconds, verify_seconds=verify_seconds,
         verification=verification, solver=solver, solver_status=solution.solver_status,
-        tf_lower=search.lower, velocity_epsilon=lp.velocity_floor)
+        tf_lower=search.lower, velocity_epsilon=lp.velocity_floor, sensitivity=sensitivity,
+        sensitivity_states=sensitivity_states)

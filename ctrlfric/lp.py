@@ -94,11 +94,18 @@ class RestToRestLP:
         ``eps`` of Eq. (11) relative to ``max(|umin|, |umax|)``.
     solver, tol : str, float
         LP backend and its absolute tolerance (see :mod:`ctrlfric.lpsolvers`).
+    free_final : sequence of int, optional
+        States whose final value is left free (see
+        :attr:`ctrlfric.sensitivity.SensitivityModel.free_final`).
+    state_scale : callable, optional
+        ``state_scale(L, L / T)`` returns the scale of every state; default:
+        ``L`` for positions and ``L / T`` for velocities of a mechanical
+        plant, ``L`` for every state otherwise.
     """
 
     def __init__(self, plant, initial_state, final_state, umin, umax, *, coulomb=None,
                  static=None, time_scale, velocity_epsilon, breakaway_margin,
-                 solver="clarabel", tol=1e-9):
+                 solver="clarabel", tol=1e-9, state_scale=None, free_final=()):
         self.plant = plant
         self.x0 = np.asarray(initial_state, float)
         self.xf = np.asarray(final_state, float)
@@ -111,10 +118,14 @@ class RestToRestLP:
         if plant.M is not None:
             n = plant.npositions
             length = float(np.max(np.abs(self.xf[:n] - self.x0[:n])))
-            self.state_scale = np.r_[np.full(n, length), np.full(n, length / time_scale)]
+            scale = np.r_[np.full(n, length), np.full(n, length / time_scale)]
         else:
             length = float(np.max(np.abs(self.xf - self.x0)))
-            self.state_scale = np.full(nx, length)
+            scale = np.full(nx, length)
+        if state_scale is not None:
+            scale = np.asarray(state_scale(length, length / time_scale), dtype=float)
+        self.state_scale = scale
+        self.fixed_final = np.setdiff1d(np.arange(nx), np.asarray(free_final, dtype=int))
         self.length = length
         self.time_scale = time_scale
         self.velocity_floor = velocity_epsilon * length / time_scale
@@ -174,17 +185,19 @@ class RestToRestLP:
         b_dyn = np.tile(bias, N)
         b_dyn[:nx] += As @ z0
         # elastic final-state rows: |z_{N+1} - z0 - alpha (zf - z0)| <= sigma
-        delta = zf - z0
-        fr = np.arange(nx)
-        last = nz - nx + fr
+        fixed = self.fixed_final
+        delta = (zf - z0)[fixed]
+        nf = fixed.size
+        fr = np.arange(nf)
+        last = nz - nx + fixed
         A_fin = sp.csr_matrix(
-            (np.concatenate([np.ones(nx), -delta, -np.ones(nx)]),
+            (np.concatenate([np.ones(nf), -delta, -np.ones(nf)]),
              (np.concatenate([fr, fr, fr]),
-              np.concatenate([last, np.full(nx, nz + N), np.full(nx, nz + N + 1)]))),
-            shape=(nx, nvar))
-        sig = sp.csr_matrix((-np.ones(nx), (fr, np.full(nx, nz + N + 1))), shape=(nx, nvar))
+              np.concatenate([last, np.full(nf, nz + N), np.full(nf, nz + N + 1)]))),
+            shape=(nf, nvar))
+        sig = sp.csr_matrix((-np.ones(nf), (fr, np.full(nf, nz + N + 1))), shape=(nf, nvar))
         A_ub = sp.vstack([A_fin, -A_fin + 2 * sig], format="csr")
-        b_ub = np.concatenate([z0, -z0])
+        b_ub = np.concatenate([z0[fixed], -z0[fixed]])
         lb = np.full(nvar, -np.inf)
         ub = np.full(nvar, np.inf)
         lb[nz:nz + N] = self.umin / self.input_scale
@@ -197,7 +210,7 @@ class RestToRestLP:
         lb[nz + N + 1] = 0.0
         c = np.zeros(nvar)
         if exact:
-            lb[last] = ub[last] = zf
+            lb[last] = ub[last] = zf[fixed]
             lb[nz + N] = ub[nz + N] = 1.0
             ub[nz + N + 1] = 0.0
         else:

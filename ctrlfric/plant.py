@@ -37,6 +37,8 @@ class FrictionalPlant:
         Mass and stiffness matrices when the plant has the layout
         ``[q; qdot]`` (None otherwise).
     state_labels : list of str
+    physical_states : int
+        Number of leading states that are the physical plant.
     """
 
     A: np.ndarray
@@ -47,6 +49,14 @@ class FrictionalPlant:
     M: np.ndarray | None
     K: np.ndarray | None
     state_labels: list
+    physical_states: int | None = None
+
+    def physical(self):
+        """The plant without its sensitivity states."""
+        n = self.physical_states or self.nstates
+        return FrictionalPlant(self.A[:n, :n], self.B[:n], self.velocity_index,
+                               self.position_index, self.input_gain, self.M, self.K,
+                               self.state_labels[:n], n)
 
     @property
     def nstates(self):
@@ -85,7 +95,7 @@ class FrictionalPlant:
             return None
         n = self.M.shape[0]
         e = np.asarray(state, dtype=float) - np.asarray(target, dtype=float)
-        dq, dv = e[:n], e[n:]
+        dq, dv = e[:n], e[n:2 * n]
         return float(0.5 * dv @ self.M @ dv + 0.5 * dq @ self.K @ dq)
 
 
@@ -117,13 +127,18 @@ def _mechanical_matrices(A, B, velocity_index):
     return np.diag(masses), 0.5 * (K + K.T)
 
 
-def frictional_plant(sys):
+def frictional_plant(sys, physical_states=None):
     """Analyse a plant for friction-aware design.
 
     Parameters
     ----------
     sys : control.StateSpace or MassSpringChain
         Continuous-time plant with a single input.
+    physical_states : int, optional
+        For a plant augmented with sensitivity states
+        (:func:`ctrlfric.augment_sensitivity`): the number of leading states
+        that are the physical plant.  Collocation and the mass and stiffness
+        matrices are read from that block only.
 
     Returns
     -------
@@ -163,7 +178,8 @@ def frictional_plant(sys):
     B = np.asarray(sys.B, dtype=float).ravel()
     if not (np.all(np.isfinite(A)) and np.all(np.isfinite(B))):
         raise ModelError("the plant matrices contain NaN or inf")
-    nonzero = np.flatnonzero(B)
+    nphys = A.shape[0] if physical_states is None else int(physical_states)
+    nonzero = np.flatnonzero(B[:nphys])
     if nonzero.size != 1:
         raise NonCollocatedError(
             f"the input enters {nonzero.size} state equations; friction must act on "
@@ -174,9 +190,10 @@ def frictional_plant(sys):
     vel = int(nonzero[0])
     unit = np.zeros(A.shape[0])
     unit[vel] = 1.0
-    pos_candidates = [i for i in range(A.shape[0]) if np.array_equal(A[i], unit) and B[i] == 0]
+    pos_candidates = [i for i in range(nphys) if np.array_equal(A[i], unit) and B[i] == 0]
     pos = pos_candidates[0] if pos_candidates else None
-    M, K = _mechanical_matrices(A, B, vel)
+    M, K = _mechanical_matrices(A[:nphys, :nphys], B[:nphys], vel)
     labels = list(sys.state_labels)
     return FrictionalPlant(A=A, B=B, velocity_index=vel, position_index=pos,
-                           input_gain=float(B[vel]), M=M, K=K, state_labels=labels)
+                           input_gain=float(B[vel]), M=M, K=K, state_labels=labels,
+                           physical_states=nphys)

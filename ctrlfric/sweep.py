@@ -1,0 +1,86 @@
+"""Residual energy of a design under parameter error (paper Figure 12)."""
+
+import numpy as np
+
+from .energy import residual_energy
+from .exceptions import CtrlfricError
+from .sensitivity import chain_from_statespace
+from .simulate import simulate_friction
+
+__all__ = ["residual_energy_sweep", "residual_energy_plot"]
+
+
+def residual_energy_sweep(result, parameter="k", factors=None, *, friction=None):
+    """Nonlinear residual energy at ``t_f`` with a parameter scaled.
+
+    For each factor the plant's parameter is multiplied by it, the design's
+    equivalent input is run through the stick-slip simulator
+    (:func:`ctrlfric.simulate_friction`) and the kinetic plus spring energy
+    about the target is recorded (Figure 12 uses ``k`` from -20 % to +20 %).
+
+    Parameters
+    ----------
+    result : DesignResult
+        A design on a spring-mass chain.
+    parameter : str
+        Chain parameter name (``'k'``, ``'k1'``, ``'m2'`` ...).
+    factors : array_like, optional
+        Multipliers; default ``linspace(0.8, 1.2, 21)``.
+    friction : Friction, optional
+        Friction of the simulated plant; default the design's.
+
+    Returns
+    -------
+    factors, energies : ndarray
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> sys = cf.mass_spring_chain([1, 1], 1.0)
+    >>> res = cf.design_rest_to_rest(sys, [1, 1, 0, 0], umax=1, num_samples=100)
+    >>> f, e = cf.residual_energy_sweep(res, 'k', [1.0, 1.2])
+    >>> bool(e[0] < 1e-8 < e[1])
+    True
+    """
+    chain = chain_from_statespace(result.sys)
+    factors = np.linspace(0.8, 1.2, 21) if factors is None else np.asarray(factors, float)
+    if factors.ndim != 1 or factors.size == 0 or np.any(factors <= 0):
+        raise CtrlfricError("factors must be a nonempty 1-D array of positive multipliers")
+    friction = result.friction if friction is None else friction
+    energies = []
+    for f in factors:
+        plant = chain.scaled(parameter, float(f))
+        sim = simulate_friction(plant.statespace(), result.time, result.inputs_equivalent,
+                                friction, result.initial_state)
+        energies.append(residual_energy(plant, sim.final_state, result.final_state))
+    return factors, np.asarray(energies)
+
+
+def residual_energy_plot(results, parameter="k", factors=None, labels=None, ax=None):
+    """Plot residual energy against parameter error for several designs (Figure 12).
+
+    Parameters
+    ----------
+    results : list of DesignResult
+    parameter : str
+    factors : array_like, optional
+    labels : list of str, optional
+    ax : matplotlib axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots()
+    for i, res in enumerate(results):
+        f, e = residual_energy_sweep(res, parameter, factors)
+        label = labels[i] if labels else ("desensitized" if res.get("sensitivity")
+                                          else "regular")
+        ax.semilogy(100 * (f - 1), np.maximum(e, 1e-300), "o-", label=label)
+    ax.set_xlabel(f"error in {parameter} (%)")
+    ax.set_ylabel("residual energy (J)")
+    ax.legend()
+    return ax.figure
