@@ -15,6 +15,7 @@ from .exceptions import (CtrlfricError, InfeasibleError, ModelError, NonCollocat
 from .friction import Friction
 from .pulses import PulseSequence
 from .result import DesignResult
+from .robust import RangeRobustness
 from .sensitivity import SensitivityModel, augment_sensitivity
 from .simulate import FrictionResponseData, simulate_friction
 from .sweep import residual_energy_plot, residual_energy_sweep
@@ -27,7 +28,7 @@ __all__ = [
     "equivalent_control", "stuck_intervals",
     "simulate_friction", "FrictionResponseData", "residual_energy",
     "PulseSequence", "augment_sensitivity", "SensitivityModel",
-    "residual_energy_sweep", "residual_energy_plot",
+    "residual_energy_sweep", "residual_energy_plot", "RangeRobustness",
     "CtrlfricError", "ModelError", "NonCollocatedError", "InfeasibleError", "SolverError",
     "VerificationWarning",
     "config", "paper", "plant",

@@ -11,6 +11,7 @@ from .friction import Friction
 from .lp import RestToRestLP
 from .plant import frictional_plant
 from .result import DesignResult
+from .robust import RangeRobustness, multi_model
 from .search import minimum_time
 from .sensitivity import augment_sensitivity
 from .validation import finite_scalar, sample_count, state_vector
@@ -81,7 +82,7 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
                         friction=None, positive=False, num_samples=None, xf=None, x0=None,
                         solver=None, tf_rtol=None, velocity_epsilon=None,
                         breakaway_margin=None, max_lp_solves=None, desensitize=None,
-                        sensitivity_order=1, eliminate_rigid_body=None):
+                        sensitivity_order=1, eliminate_rigid_body=None, robust=None):
     """Minimum-time rest-to-rest input by linear programming (Eqs. 4-16).
 
     The input is sampled on ``N`` equal intervals (zero-order hold).  With
@@ -132,6 +133,10 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     eliminate_rigid_body : bool, optional
         Use the paper's reduced sensitivity model (Eqs. 19-20, 24-25);
         default: wherever it is valid (spring and damper parameters).
+    robust : RangeRobustness, optional
+        Range-robust design: the residual of the plant with the parameter
+        scaled by each factor is bounded by the tolerance (multi-model LP,
+        :mod:`ctrlfric.robust`).  Cannot be combined with ``desensitize``.
 
     Returns
     -------
@@ -216,6 +221,16 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     move = abs(xf_[pos] - x0_[pos]) if pos is not None and xf_[pos] != x0_[pos] else length
     T = _rigid_time(plant, move, lo, hi, coulomb)
     sensitivity, lp_plant, x0_lp, xf_lp, scale, free = None, plant, x0m, xfm, None, ()
+    box = None
+    if robust is not None:
+        if desensitize:
+            raise CtrlfricError("use either desensitize or robust, not both")
+        if not isinstance(robust, RangeRobustness):
+            raise CtrlfricError("robust must be a cf.RangeRobustness")
+        stacked = multi_model(sys, robust)
+        lp_plant = stacked.plant
+        x0_lp, xf_lp = stacked.extend(x0m), stacked.extend(xfm)
+        scale, box = stacked.state_scale, stacked.final_tolerance()
     if desensitize:
         sensitivity = augment_sensitivity(sys, desensitize, order=sensitivity_order,
                                           eliminate_rigid_body=eliminate_rigid_body)
@@ -223,6 +238,7 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
         x0_lp, xf_lp = sensitivity.extend(x0m), sensitivity.extend(xfm)
         scale, free = sensitivity.state_scale, sensitivity.free_final
     lp = RestToRestLP(lp_plant, x0_lp, xf_lp, lo, hi, state_scale=scale, free_final=free,
+                      final_tolerance=box,
                       coulomb=coulomb if friction else None,
                       static=friction.static if friction else None, time_scale=T,
                       velocity_epsilon=get("design.velocity_epsilon", velocity_epsilon),

@@ -97,6 +97,9 @@ class RestToRestLP:
     free_final : sequence of int, optional
         States whose final value is left free (see
         :attr:`ctrlfric.sensitivity.SensitivityModel.free_final`).
+    final_tolerance : ndarray, optional
+        Per-state half-width of the final box, in scaled units (0: exact,
+        the default); used by the range-robust design.
     state_scale : callable, optional
         ``state_scale(L, L / T)`` returns the scale of every state; default:
         ``L`` for positions and ``L / T`` for velocities of a mechanical
@@ -105,7 +108,8 @@ class RestToRestLP:
 
     def __init__(self, plant, initial_state, final_state, umin, umax, *, coulomb=None,
                  static=None, time_scale, velocity_epsilon, breakaway_margin,
-                 solver="clarabel", tol=1e-9, state_scale=None, free_final=()):
+                 solver="clarabel", tol=1e-9, state_scale=None, free_final=(),
+                 final_tolerance=None):
         self.plant = plant
         self.x0 = np.asarray(initial_state, float)
         self.xf = np.asarray(final_state, float)
@@ -126,6 +130,8 @@ class RestToRestLP:
             scale = np.asarray(state_scale(length, length / time_scale), dtype=float)
         self.state_scale = scale
         self.fixed_final = np.setdiff1d(np.arange(nx), np.asarray(free_final, dtype=int))
+        tol_box = np.zeros(nx) if final_tolerance is None else np.asarray(final_tolerance, float)
+        self.final_box = tol_box[self.fixed_final]
         self.length = length
         self.time_scale = time_scale
         self.velocity_floor = velocity_epsilon * length / time_scale
@@ -197,7 +203,8 @@ class RestToRestLP:
             shape=(nf, nvar))
         sig = sp.csr_matrix((-np.ones(nf), (fr, np.full(nf, nz + N + 1))), shape=(nf, nvar))
         A_ub = sp.vstack([A_fin, -A_fin + 2 * sig], format="csr")
-        b_ub = np.concatenate([z0[fixed], -z0[fixed]])
+        box = self.final_box
+        b_ub = np.concatenate([z0[fixed] + box, -z0[fixed] + box])
         lb = np.full(nvar, -np.inf)
         ub = np.full(nvar, np.inf)
         lb[nz:nz + N] = self.umin / self.input_scale
@@ -210,7 +217,7 @@ class RestToRestLP:
         lb[nz + N + 1] = 0.0
         c = np.zeros(nvar)
         if exact:
-            lb[last] = ub[last] = zf[fixed]
+            lb[last], ub[last] = zf[fixed] - box, zf[fixed] + box
             lb[nz + N] = ub[nz + N] = 1.0
             ub[nz + N + 1] = 0.0
         else:

@@ -170,3 +170,34 @@ def test_cli_desensitize_json(capsys):
     data = json.loads(capsys.readouterr().out)
     assert code == 0 and len(data["u"]) == 200 and len(data["u_equivalent"]) == 200
     assert data["tf"] == pytest.approx(5.866, abs=0.02)
+
+
+def test_range_robust_trades_tf_against_residual():
+    ex = cf.paper.two_mass_example()
+    target = cf.rigid_translation(ex.sys, 0.1)
+    factors = (0.8, 0.9, 1.1, 1.2)
+    kw = dict(umax=500, friction=ex.friction, num_samples=200)
+    regular = cf.design_rest_to_rest(ex.sys, target, **kw)
+    loose = cf.design_rest_to_rest(ex.sys, target, robust=cf.RangeRobustness("k", factors, 0.05),
+                                   **kw)
+    tight = cf.design_rest_to_rest(ex.sys, target, robust=cf.RangeRobustness("k", factors, 0.005),
+                                   **kw)
+    assert loose.success and tight.success
+    assert regular.tf < loose.tf < tight.tf
+    # independent: residual energy of the scaled plants in the stick-slip simulator
+    for res in (loose, tight):
+        _, e = cf.residual_energy_sweep(res, "k", factors)
+        _, e_reg = cf.residual_energy_sweep(regular, "k", factors)
+        assert e.max() < e_reg.max()
+    _, e_loose = cf.residual_energy_sweep(loose, "k", factors)
+    _, e_tight = cf.residual_energy_sweep(tight, "k", factors)
+    assert e_tight.max() < e_loose.max()
+
+
+def test_range_robust_bad_spec():
+    with pytest.raises(cf.ModelError, match="positive"):
+        cf.RangeRobustness("k", (0.8, -1.0), 0.01)
+    ex = cf.paper.floating_oscillator()
+    with pytest.raises(cf.CtrlfricError, match="not both"):
+        cf.design_rest_to_rest(ex.sys, [1, 1, 0, 0], umax=1, desensitize="k",
+                               robust=cf.RangeRobustness())
