@@ -6,6 +6,7 @@ Applications and Methods, 2004).
 """
 
 from . import config, paper, plant
+from .baseline import rigid_body_pulse
 from .chain import MassSpringChain, mass_spring_chain
 from .design import design_rest_to_rest, rigid_translation
 from .energy import residual_energy
@@ -27,7 +28,7 @@ __all__ = [
     "design_rest_to_rest", "rigid_translation", "DesignResult",
     "equivalent_control", "stuck_intervals",
     "simulate_friction", "FrictionResponseData", "residual_energy",
-    "PulseSequence", "augment_sensitivity", "SensitivityModel",
+    "PulseSequence", "rigid_body_pulse", "augment_sensitivity", "SensitivityModel",
     "residual_energy_sweep", "residual_energy_plot", "RangeRobustness",
     "CtrlfricError", "ModelError", "NonCollocatedError", "InfeasibleError", "SolverError",
     "VerificationWarning",
