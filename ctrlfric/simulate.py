@@ -40,8 +40,8 @@ STUCK, SLIDING_POSITIVE, SLIDING_NEGATIVE = 0, 1, -1
 class FrictionResponseData(ct.TimeResponseData):
     """:class:`control.TimeResponseData` with the stick/slip trace.
 
-    Extra attributes
-    ----------------
+    Attributes
+    ----------
     mode : ndarray of int
         At each time point: ``0`` stuck, ``+1`` sliding forward, ``-1``
         sliding backward (after an event the new mode is recorded).
