@@ -30,22 +30,22 @@ def main():
               ("3-mass", three.sys, three.friction, [(0.001, True, None), (0.001, True, "k"),
                                                      (0.1, False, None), (0.1, False, "k")])]
     for N in args.samples:
-      for pname, psys, fric, pcases in plants:
-        for d, positive, des in pcases:
-            best = None
-            for _ in range(args.repeat):
-                t0 = time.perf_counter()
-                res = cf.design_rest_to_rest(psys, cf.rigid_translation(psys, d), umax=500,
-                                             friction=fric, positive=positive,
-                                             num_samples=N, desensitize=des)
-                total = time.perf_counter() - t0
-                if best is None or res.design_seconds < best[0].design_seconds:
-                    best = (res, total)
-            res, total = best
-            print(f"{N:>5} {pname:>6} {d:>6g} {'positive' if positive else 'bipolar':>8} "
-                  f"{des or '-':>6} {res.tf:>12.7f} "
-                  f"{res.lp_solves:>4} {res.design_seconds:>9.3f} {res.verify_seconds:>9.3f} "
-                  f"{total:>8.3f}")
+        for pname, psys, fric, pcases in plants:
+            for d, positive, des in pcases:
+                best = None
+                for _ in range(args.repeat):
+                    t0 = time.perf_counter()
+                    res = cf.design_rest_to_rest(psys, cf.rigid_translation(psys, d), umax=500,
+                                                 friction=fric, positive=positive,
+                                                 num_samples=N, desensitize=des)
+                    total = time.perf_counter() - t0
+                    if best is None or res.design_seconds < best[0].design_seconds:
+                        best = (res, total)
+                res, total = best
+                print(f"{N:>5} {pname:>6} {d:>6g} {'positive' if positive else 'bipolar':>8} "
+                      f"{des or '-':>6} {res.tf:>12.7f} "
+                      f"{res.lp_solves:>4} {res.design_seconds:>9.3f} {res.verify_seconds:>9.3f} "
+                      f"{total:>8.3f}")
 
 
 if __name__ == "__main__":

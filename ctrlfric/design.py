@@ -211,34 +211,30 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
                             f"exceed the static friction ({friction.static:g}), or the "
                             "body can never break away; raise umax")
     x0m, xfm = direction * x0_, direction * xf_
-    if plant.M is not None:
-        n = plant.npositions
-        length = float(np.max(np.abs(xf_[:n] - x0_[:n])))
-    else:
-        length = float(np.max(np.abs(xf_ - x0_)))
+    length = plant.move_length(x0_, xf_)
     if length == 0:
         raise CtrlfricError("initial_state and final_state must differ")
     move = abs(xf_[pos] - x0_[pos]) if pos is not None and xf_[pos] != x0_[pos] else length
     T = _rigid_time(plant, move, lo, hi, coulomb)
-    sensitivity, lp_plant, x0_lp, xf_lp, scale, free = None, plant, x0m, xfm, None, ()
-    box = None
+    # the LP may run on an augmented plant: sensitivity states or model copies
+    augmented = sensitivity = None
     if robust is not None:
         if desensitize:
             raise CtrlfricError("use either desensitize or robust, not both")
         if not isinstance(robust, RangeRobustness):
             raise CtrlfricError("robust must be a cf.RangeRobustness")
-        stacked = multi_model(sys, robust)
-        lp_plant = stacked.plant
-        x0_lp, xf_lp = stacked.extend(x0m), stacked.extend(xfm)
-        scale, box = stacked.state_scale, stacked.final_tolerance()
-    if desensitize:
-        sensitivity = augment_sensitivity(sys, desensitize, order=sensitivity_order,
-                                          eliminate_rigid_body=eliminate_rigid_body)
-        lp_plant = sensitivity.plant
-        x0_lp, xf_lp = sensitivity.extend(x0m), sensitivity.extend(xfm)
-        scale, free = sensitivity.state_scale, sensitivity.free_final
-    lp = RestToRestLP(lp_plant, x0_lp, xf_lp, lo, hi, state_scale=scale, free_final=free,
-                      final_tolerance=box,
+        augmented = multi_model(sys, robust)
+    elif desensitize:
+        augmented = sensitivity = augment_sensitivity(
+            sys, desensitize, order=sensitivity_order,
+            eliminate_rigid_body=eliminate_rigid_body)
+    if augmented is None:
+        lp_plant, x0_lp, xf_lp, extra = plant, x0m, xfm, {}
+    else:
+        lp_plant, x0_lp, xf_lp = augmented.plant, augmented.extend(x0m), augmented.extend(xfm)
+        extra = dict(state_scale=augmented.state_scale, free_final=augmented.free_final,
+                     final_tolerance=augmented.final_tolerance())
+    lp = RestToRestLP(lp_plant, x0_lp, xf_lp, lo, hi, **extra,
                       coulomb=coulomb if friction else None,
                       static=friction.static if friction else None, time_scale=T,
                       velocity_epsilon=get("design.velocity_epsilon", velocity_epsilon),

@@ -119,14 +119,10 @@ class RestToRestLP:
         self.solver, self.tol = solver, tol
         nx = plant.nstates
         self.input_scale = max(abs(self.umin), abs(self.umax))
-        if plant.M is not None:
-            n = plant.npositions
-            length = float(np.max(np.abs(self.xf[:n] - self.x0[:n])))
-            scale = np.r_[np.full(n, length), np.full(n, length / time_scale)]
+        length = plant.move_length(self.x0, self.xf)
+        if state_scale is None:
+            scale = plant.state_scale(length, length / time_scale)
         else:
-            length = float(np.max(np.abs(self.xf - self.x0)))
-            scale = np.full(nx, length)
-        if state_scale is not None:
             scale = np.asarray(state_scale(length, length / time_scale), dtype=float)
         self.state_scale = scale
         self.fixed_final = np.setdiff1d(np.arange(nx), np.asarray(free_final, dtype=int))

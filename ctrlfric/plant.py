@@ -73,6 +73,25 @@ class FrictionalPlant:
         """Sum of the masses, or ``1 / input_gain`` when they are unknown."""
         return float(np.trace(self.M)) if self.M is not None else 1.0 / abs(self.input_gain)
 
+    def move_length(self, initial_state, final_state):
+        """Length ``L`` of a manoeuvre: the largest change of a position.
+
+        For a plant without the mechanical layout, the largest change of any
+        physical state.
+        """
+        n = self.npositions if self.M is not None else (self.physical_states or self.nstates)
+        d = np.asarray(final_state, float)[:n] - np.asarray(initial_state, float)[:n]
+        return float(np.max(np.abs(d)))
+
+    def state_scale(self, length, velocity):
+        """Scale of the physical states: ``length`` for positions, ``velocity``
+        for velocities (``length`` for every state without the mechanical
+        layout)."""
+        if self.M is None:
+            return np.full(self.physical_states or self.nstates, float(length))
+        n = self.npositions
+        return np.r_[np.full(n, float(length)), np.full(n, float(velocity))]
+
     def applied_force(self, x, u):
         """Force on the frictional body other than friction (``u_s``, Eq. 3).
 

@@ -74,10 +74,14 @@ class MultiModel:
         """The same state for every copy."""
         return np.tile(np.asarray(state, float), len(self.spec.factors) + 1)
 
+    @property
+    def free_final(self):
+        """Every final state is constrained (exactly or within the box)."""
+        return []
+
     def state_scale(self, length, velocity):
         """Positions ``length``, velocities ``velocity`` in every copy."""
-        half = self.physical_states // 2
-        one = np.r_[np.full(half, length), np.full(half, velocity)]
+        one = self.plant.physical().state_scale(length, velocity)
         return np.tile(one, len(self.spec.factors) + 1)
 
     def final_tolerance(self):

@@ -36,7 +36,7 @@ rows carry the dependent row (the solver handles the consistent redundancy);
 the minimum ``t_f`` is the same either way.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import control as ct
 import numpy as np
@@ -79,7 +79,7 @@ class SensitivityModel:
     parameters: list
     order: int
     blocks: list
-    free_final: list = None
+    free_final: list = field(default_factory=list)
 
     @property
     def plant(self):
@@ -93,6 +93,10 @@ class SensitivityModel:
         for _, size in self.blocks:
             out += [np.full(size // 2, length), np.full(size // 2, velocity)]
         return np.concatenate(out)
+
+    def final_tolerance(self):
+        """Final conditions are exact (no box): None."""
+        return None
 
     def extend(self, state):
         """Physical state followed by zero sensitivities."""
@@ -149,10 +153,6 @@ def _log_derivatives(model, name):
     Am2, Bm2 = _matrices_of(model, name, np.exp(-h2))
     A2, B2 = (Ap2 - 2 * A0 + Am2) / h2 ** 2, (Bp2 - 2 * B0 + Bm2) / h2 ** 2
     return A0, B0, A1, B1, A2, B2
-
-
-def _chain_masses(chain, nx):
-    return chain.masses if chain.nmasses * 2 == nx else None
 
 
 def _reduction(chain):
@@ -233,10 +233,8 @@ def augment_sensitivity(model, parameters, order=1, eliminate_rigid_body=None):
         T, keep = _reduction(model)
     A0, B0 = _matrices_of(model, parameters[0], 1.0)
     nx = A0.shape[0]
-    names_out, blocks, rows = [], [], []
-    for p in parameters:
-        _, _, A1, B1, A2, B2 = _log_derivatives(model, p)
-        rows.append((p, 1, A1, B1, A2, B2))
+    names_out, blocks = [], []
+    rows = [(p, *_log_derivatives(model, p)[2:]) for p in parameters]
     # assemble: state order [x, s(p1), s(p2), ..., s2(p1), ...]
     nblk = len(parameters) * order
     size = nx if not eliminate_rigid_body else T.shape[1]
@@ -248,18 +246,15 @@ def augment_sensitivity(model, parameters, order=1, eliminate_rigid_body=None):
 
     if eliminate_rigid_body:
         P = np.eye(nx)[keep]
-    else:  # y = [c; s_2..s_n] per half, c the mass-weighted mean (Eq. 19)
-        m = (np.asarray(_chain_masses(model, nx)) if isinstance(model, MassSpringChain)
-             else None)
-        if m is None:
-            P = T = np.eye(nx)
-        else:
-            n = nx // 2
-            w = m / m.sum()
-            Ti = np.eye(n) - w[None, :]  # s_i - c: deformation about the centre of mass
-            Ti[0] = w                    # c: centre-of-mass sensitivity
-            Tinv = np.block([[Ti, np.zeros((n, n))], [np.zeros((n, n)), Ti]])
-            P, T = Tinv, np.linalg.inv(Tinv)
+    elif not isinstance(model, MassSpringChain):  # a callable's states are kept as they are
+        P = T = np.eye(nx)
+    else:  # y = [c; s_2 - c ..] per half, c the mass-weighted mean (Eq. 19)
+        n = nx // 2
+        w = model.masses / model.masses.sum()
+        Ti = np.eye(n) - w[None, :]  # s_i - c: deformation about the centre of mass
+        Ti[0] = w                    # c: centre-of-mass sensitivity
+        P = np.block([[Ti, np.zeros((n, n))], [np.zeros((n, n)), Ti]])
+        T = np.linalg.inv(P)
 
     def put(i, coupling_to_x, coupling_to_s1, Bblk, s1_index=None):
         r0 = nx + i * size
@@ -280,14 +275,14 @@ def augment_sensitivity(model, parameters, order=1, eliminate_rigid_body=None):
             out[nx // 2] = f"{prefix}vcm/dlog{p}{suffix}"
         return out
 
-    for i, (p, _, A1, B1, _, _) in enumerate(rows):
+    for i, (p, A1, B1, _, _) in enumerate(rows):
         put(i, A1, None, B1)
         names_out += block_names("d", p, "")
         blocks.append((p, size))
         if p[0] == "m" and not eliminate_rigid_body:
             free.append(nx + i * size)  # centre-of-mass position: fixed by the move
     if order == 2:
-        for i, (p, _, A1, B1, A2, B2) in enumerate(rows):
+        for i, (p, A1, B1, A2, B2) in enumerate(rows):
             put(len(rows) + i, A2, 2 * A1, B2, s1_index=i)
             names_out += block_names("d2", p, "2")
             blocks.append((p + "''", size))

@@ -54,12 +54,7 @@ def propagate_zoh(plant, time, inputs, initial_state, bias=0.0):
 
 def _scaled_error(plant, error, length, tf):
     """Largest final-state error relative to L (positions) and L / t_f (velocities)."""
-    if plant.M is not None:
-        n = plant.npositions
-        scale = np.r_[np.full(n, length), np.full(n, length / tf)]
-    else:
-        scale = np.full(error.size, length)
-    return float(np.max(np.abs(error) / scale))
+    return float(np.max(np.abs(error) / plant.state_scale(length, length / tf)))
 
 
 def verify_input(plant, sys, friction, time, raw_inputs, equivalent_inputs,
@@ -102,11 +97,7 @@ def verify_input(plant, sys, friction, time, raw_inputs, equivalent_inputs,
     x0 = np.asarray(initial_state, float)
     xf = np.asarray(final_state, float)
     tf = float(time[-1] - time[0])
-    if plant.M is not None:
-        n = plant.npositions
-        length = float(np.max(np.abs(xf[:n] - x0[:n])))
-    else:
-        length = float(np.max(np.abs(xf - x0)))
+    length = plant.move_length(x0, xf)
     coulomb = friction.coulomb if friction is not None else 0.0
     states = propagate_zoh(plant, time, raw_inputs, x0, bias=direction * coulomb)
     linear_error = _scaled_error(plant, states[:, -1] - xf, length, tf)
@@ -119,7 +110,7 @@ def verify_input(plant, sys, friction, time, raw_inputs, equivalent_inputs,
     xn = resp.final_state
     nl_error = xn - xf
     if plant.M is not None:
-        pos_error = float(np.max(np.abs(nl_error[:n])) / length)
+        pos_error = float(np.max(np.abs(nl_error[:plant.npositions])) / length)
         energy = plant.energy(xn, xf)
         energy_ref = 0.5 * plant.total_mass * (length / tf) ** 2
         energy_ratio = energy / energy_ref
