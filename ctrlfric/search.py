@@ -5,7 +5,8 @@ through 1 at the minimum final time.  The search
 
 1. brackets the root on a coarse grid (few samples, cheap LPs) starting from
    the rigid-body estimate and doubling or halving;
-2. brackets it again with the requested ``N``, starting from the coarse root;
+2. brackets it again with the requested ``N``, by secant steps from the coarse
+   root that use the coarse grid's slope and aim just past the root;
 3. narrows the bracket by regula falsi with the Anderson-Bjorck correction and
    a guard step, until ``(hi - lo) <= rtol * hi``, where ``phi(lo) < 1 + margin``
    and ``phi(hi) >= 1 + margin`` were both computed, not extrapolated.
@@ -15,6 +16,8 @@ minimum by at most ``rtol * t_f``.
 """
 
 from dataclasses import dataclass, field
+
+import numpy as np
 
 from .exceptions import InfeasibleError
 
@@ -91,6 +94,35 @@ def _bracket(g, N, guess, tf_max):
         lo, glo = tf, val
 
 
+def _bracket_near(g, N, start, slope, tf_max):
+    """Bracket the root near ``start`` by secant steps that aim just past it.
+
+    ``slope`` (of the coarse grid's phi) gives the first step; each step
+    overshoots the predicted root by a tenth of the step so that the sign
+    changes within one or two LPs.  Steps are clipped to a factor of 2.
+    """
+    x, gx, sx = start, *g(start, N)
+    for _ in range(40):
+        step = -gx / slope if slope > 0 else -0.05 * x
+        step *= 1.1
+        step = float(np.clip(step, -0.5 * x, x))
+        if abs(step) < 1e-9 * x:
+            step = 1e-9 * x * (1 if gx < 0 else -1)
+        y = x + step
+        if y > tf_max:
+            raise InfeasibleError(f"the target cannot be reached with t_f up to "
+                                  f"{tf_max:.4g} s (N = {N})")
+        gy, sy = g(y, N)
+        if (gy >= 0) != (gx >= 0):
+            if gy >= 0:
+                return x, gx, y, gy, sy
+            return y, gy, x, gx, sx
+        if gy != gx:
+            slope = (gy - gx) / (y - x) if (gy - gx) / (y - x) > 0 else slope
+        x, gx, sx = y, gy, sy
+    raise InfeasibleError(f"could not bracket the minimum time near {start:.6g} s (N = {N})")
+
+
 def _narrow(g, N, lo, glo, hi, ghi, shi, rtol):
     """Anderson-Bjorck regula falsi on [lo, hi] until hi - lo <= rtol * hi."""
     side = 0
@@ -111,7 +143,7 @@ def _narrow(g, N, lo, glo, hi, ghi, shi, rtol):
             if side == -1:
                 ghi *= m if m > 0 else 0.5
             side = -1
-    return lo, hi, shi
+    return lo, glo, hi, ghi, shi
 
 
 def minimum_time(lp, num_samples, guess, *, rtol=1e-7, coarse_samples=48,
@@ -148,31 +180,11 @@ def minimum_time(lp, num_samples, guess, *, rtol=1e-7, coarse_samples=48,
     tf_max = tf_max_factor * guess
     if num_samples > 1.5 * coarse_samples:
         lo, glo, hi, ghi, shi = _bracket(g, coarse_samples, guess, tf_max)
-        lo, hi, _ = _narrow(g, coarse_samples, lo, glo, hi, ghi, shi, 1e-3)
-        start = hi
-        step = 1 + 2.0 / coarse_samples
-        val, sol = g(start, num_samples)
-        if val >= 0:
-            hi, ghi, shi = start, val, sol
-            lo = start / step
-            glo, _ = g(lo, num_samples)
-            while glo >= 0:
-                hi, ghi, shi = lo, glo, _
-                lo = lo / step
-                glo, _ = g(lo, num_samples)
-        else:
-            lo, glo = start, val
-            hi = start * step
-            ghi, shi = g(hi, num_samples)
-            while ghi < 0:
-                if hi > tf_max:
-                    raise InfeasibleError(f"the target cannot be reached with t_f up to "
-                                          f"{tf_max:.4g} s (N = {num_samples})")
-                lo, glo = hi, ghi
-                hi = hi * step
-                ghi, shi = g(hi, num_samples)
+        lo, glo, hi, ghi, _ = _narrow(g, coarse_samples, lo, glo, hi, ghi, shi, 1e-2)
+        slope = (ghi - glo) / (hi - lo)
+        lo, glo, hi, ghi, shi = _bracket_near(g, num_samples, hi, slope, tf_max)
     else:
         lo, glo, hi, ghi, shi = _bracket(g, num_samples, guess, tf_max)
-    lo, hi, shi = _narrow(g, num_samples, lo, glo, hi, ghi, shi, rtol)
+    lo, _, hi, _, shi = _narrow(g, num_samples, lo, glo, hi, ghi, shi, rtol)
     return MinimumTimeSearch(tf=hi, lower=lo, solution=shi, lp_solves=g.count,
                              history=g.history)
