@@ -8,6 +8,7 @@ Applications and Methods, 2004).
 from . import config, paper, plant
 from .baseline import rigid_body_pulse
 from .chain import MassSpringChain, mass_spring_chain
+from .compare import PulseComparison, compare_pulse_designs
 from .design import design_rest_to_rest, rigid_translation
 from .energy import residual_energy
 from .equivalent import equivalent_control, stuck_intervals
@@ -15,10 +16,12 @@ from .exceptions import (CtrlfricError, InfeasibleError, ModelError, NonCollocat
                          SolverError, VerificationWarning)
 from .friction import Friction
 from .pulses import PulseSequence
+from .refine import RefinedDesign, refine
 from .result import DesignResult
 from .robust import RangeRobustness
 from .sensitivity import SensitivityModel, augment_sensitivity
 from .simulate import FrictionResponseData, simulate_friction
+from .switching import SwitchingMap, classify_region, switching_map
 from .sweep import residual_energy_plot, residual_energy_sweep
 
 __version__ = "0.1.0"
@@ -28,7 +31,9 @@ __all__ = [
     "design_rest_to_rest", "rigid_translation", "DesignResult",
     "equivalent_control", "stuck_intervals",
     "simulate_friction", "FrictionResponseData", "residual_energy",
-    "PulseSequence", "rigid_body_pulse", "augment_sensitivity", "SensitivityModel",
+    "PulseSequence", "rigid_body_pulse", "refine", "RefinedDesign",
+    "compare_pulse_designs", "PulseComparison", "switching_map", "SwitchingMap",
+    "classify_region", "augment_sensitivity", "SensitivityModel",
     "residual_energy_sweep", "residual_energy_plot", "RangeRobustness",
     "CtrlfricError", "ModelError", "NonCollocatedError", "InfeasibleError", "SolverError",
     "VerificationWarning",

@@ -1,10 +1,12 @@
-"""Command-line interface: ``ctrlfric design``, ``ctrlfric paper``.
+"""Command-line interface: ``ctrlfric design | baseline | map | paper``.
 
 Run ``ctrlfric --help`` (or ``python -m ctrlfric --help``).
 """
 
 import argparse
 import json
+
+import numpy as np
 
 import sys
 import warnings
@@ -46,6 +48,23 @@ def _parser():
                    help="sensitivity order with --desensitize (default 1)")
     d.add_argument("--solver", choices=["clarabel", "highs"], default=None)
     d.add_argument("--json", action="store_true", help="print one JSON object")
+    b = sub.add_parser("baseline", help="rigid-body pulse width of Eq. 26")
+    b.add_argument("--masses", type=float, nargs="+", required=True, metavar="M",
+                   help="masses in kg (their sum is the rigid body)")
+    b.add_argument("--coulomb", type=float, required=True, help="Coulomb friction f_c in N")
+    b.add_argument("--force", type=float, required=True, help="pulse force f_p in N")
+    b.add_argument("--distance", type=float, required=True, help="move in m")
+    b.add_argument("--json", action="store_true")
+    mp = sub.add_parser("map", help="switching map of positive-pulse designs (Figure 10)")
+    _chain_args(mp)
+    mp.add_argument("--static", type=float, required=True)
+    mp.add_argument("--coulomb", type=float, required=True)
+    mp.add_argument("--umax", type=float, required=True)
+    mp.add_argument("--dmin", type=float, default=1e-4, help="smallest displacement (m)")
+    mp.add_argument("--dmax", type=float, default=0.1, help="largest displacement (m)")
+    mp.add_argument("--points", type=int, default=24)
+    mp.add_argument("--samples", type=int, default=200)
+    mp.add_argument("--out", default=None, help="PNG file for the plot")
     p = sub.add_parser("paper", help="reproduce the designs of the paper's Figures 3-9")
     p.add_argument("--out", default=None, help="folder for the PNG figures")
     p.add_argument("--samples", type=int, default=400)
@@ -79,11 +98,58 @@ def _design(args, out):
                                   umin=args.umin, friction=friction, positive=args.positive,
                                   num_samples=args.samples, solver=args.solver,
                                   desensitize=args.desensitize, sensitivity_order=args.order)
+    data = res.to_dict()
+    refined = None
+    if res.get("robust") is None:
+        refined = res.refine()
+        data["refined"] = {"switch_times": refined.switch_times.tolist(), "tf": refined.tf,
+                           "residual": refined.residual, "method": refined.method,
+                           "success": refined.success}
+    else:
+        data["refined"] = None
     if args.json:
-        out.write(json.dumps(res.to_dict()) + "\n")
+        out.write(json.dumps(data) + "\n")
     else:
         out.write(res.summary() + "\n\n" + res.pulses.table() + "\n")
+        if refined is not None:
+            out.write(f"\nexact switch times ({refined.method}): "
+                      + ", ".join(f"{t:.6f}" for t in refined.switch_times)
+                      + f"\nexact t_f = {refined.tf:.6f} s, residual {refined.residual:.1e}, "
+                      f"residual energy {refined.residual_energy:.2e} J\n")
     return 0 if res.success else 3
+
+
+def _baseline(args, out):
+    from .baseline import rigid_body_pulse
+
+    p = rigid_body_pulse(args.distance, sum(args.masses), args.coulomb, args.force)
+    if args.json:
+        out.write(json.dumps({"pulse_width": float(p.durations[0]), "stop_time": p.tf,
+                              "force": float(p.amplitudes[0]), "distance": args.distance})
+                  + "\n")
+    else:
+        out.write(f"rigid-body pulse (Eq. 26): width {p.durations[0]:.6f} s at "
+                  f"{p.amplitudes[0]:g} N, the body stops at {p.tf:.6f} s\n")
+    return 0
+
+
+def _map(args, out):
+    from .friction import Friction
+    from .switching import switching_map
+
+    chain = _chain(args)
+    distances = np.logspace(np.log10(args.dmin), np.log10(args.dmax), args.points)
+    m = switching_map(chain.statespace(), Friction(args.static, args.coulomb), args.umax,
+                      distances, num_samples=args.samples)
+    out.write(m.table() + "\n")
+    if args.out:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        fig = m.plot()
+        fig.savefig(args.out, dpi=90)
+        out.write(f"wrote {args.out}\n")
+    return 0 if m.success.all() else 3
 
 
 def _paper(args, out):
@@ -140,6 +206,10 @@ def main(argv=None, out=None):
     try:
         if args.command == "design":
             return _design(args, out)
+        if args.command == "baseline":
+            return _baseline(args, out)
+        if args.command == "map":
+            return _map(args, out)
         return _paper(args, out)
     except ValueError as err:  # ctrlfric errors subclass ValueError
         msg = str(err).splitlines()[0] if str(err) else type(err).__name__

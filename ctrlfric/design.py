@@ -285,4 +285,5 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
         design_seconds=design_seconds, verify_seconds=verify_seconds,
         verification=verification, solver=solver, solver_status=solution.solver_status,
         tf_lower=search.lower, velocity_epsilon=lp.velocity_floor, sensitivity=sensitivity,
+        robust=robust,
         sensitivity_states=sensitivity_states)

@@ -107,6 +107,12 @@ class DesignResult(OptimizeResult):
                                    input_labels=sys.input_labels,
                                    title="Rest-to-rest design (LP prediction)")
 
+    def refine(self, **kwargs):
+        """Exact switch times for this design (see :func:`ctrlfric.refine`)."""
+        from .refine import refine
+
+        return refine(self, **kwargs)
+
     def summary(self):
         """Readable multi-line summary."""
         v = self.verification

@@ -128,7 +128,7 @@ class _ExactFlow:
                 self.cache[key] = hit
         return hit
 
-    def advance(self, mode, x, u, duration, substep):
+    def advance(self, mode, x, u, duration, substep, detect=True):
         """Advance until ``duration`` or the mode's event; return (tau, x, ts, xs)."""
         m = self.modes
         b = m.drift(mode, u)
@@ -142,14 +142,21 @@ class _ExactFlow:
             xb = Phi @ xa + Gam @ b
             tb = ta + h
             gb = m.monitor(mode, xb, u)
-            if gb <= 0 and not (gb == 0 and ga <= 0):
+            if detect and (gb < 0 or (gb == 0 and ga > 0)):
                 def g(tau, xa=xa):
                     P, G = self.propagator(mode, tau) if tau > 0 else (np.eye(self.nx), 0 * Gam)
                     return m.monitor(mode, P @ xa + G @ b, u)
-                if ga <= 0:  # started on the boundary: event at the start
-                    tau = 0.0
-                else:
+                if ga > 0:
                     tau = brentq(g, 0.0, h, xtol=1e-15 * max(h, 1e-300), rtol=1e-15)
+                else:  # started on the boundary: find where the state leaves and returns
+                    taus = h * np.arange(1, 17) / 16
+                    vals = [g(t) for t in taus]
+                    first = next((i for i, v in enumerate(vals) if v > 0), None)
+                    if first is None:
+                        tau = 0.0  # the mode cannot even start
+                    else:
+                        back = next(i for i in range(first + 1, 16) if vals[i] <= 0)
+                        tau = brentq(g, taus[first], taus[back], xtol=1e-15 * h, rtol=1e-15)
                 P, G = self.propagator(mode, tau) if tau > 0 else (np.eye(self.nx), 0 * Gam)
                 self.cache.pop((mode, tau), None)
                 xe = P @ xa + G @ b
@@ -168,7 +175,7 @@ class _IvpFlow:
     def __init__(self, modes, rtol=1e-12, atol=1e-16):
         self.modes, self.rtol, self.atol = modes, rtol, atol
 
-    def advance(self, mode, x, u, duration, substep):
+    def advance(self, mode, x, u, duration, substep, detect=True):
         m = self.modes
         A, b = m.matrix(mode), m.drift(mode, u)
 
@@ -179,10 +186,10 @@ class _IvpFlow:
         event.direction = -1
         atol = self.atol * max(float(np.max(np.abs(x))), 1.0)
         sol = solve_ivp(lambda t, y: A @ y + b, (0.0, duration), x, method="DOP853",
-                        rtol=self.rtol, atol=atol, events=event,
+                        rtol=self.rtol, atol=atol, events=event if detect else None,
                         max_step=substep, dense_output=False)
         ts, xs = list(sol.t[1:]), list(sol.y.T[1:])
-        if sol.status == 1 and sol.t_events[0].size and sol.t_events[0][0] > 0:
+        if detect and sol.status == 1 and sol.t_events[0].size and sol.t_events[0][0] > 0:
             te = float(sol.t_events[0][0])
             xe = sol.y_events[0][0]
             return te, xe, ts, xs
@@ -289,8 +296,30 @@ def simulate_friction(sys, time, inputs, friction=None, initial_state=0, *, x0=N
             events.append((float(tk), "breakaway"))
             trace[-1] = mode
         remaining = t[k + 1] - tk
+        zero_run = 0
         while remaining > 0:
-            tau, x, ts, xs = flow.advance(mode, x, uk, remaining, substep)
+            # a mode switch that ends at once, again and again, is the boundary between
+            # stick and slip: hold the body stuck for one sub-step (no Zeno chatter)
+            forced = zero_run >= 3
+            if forced:
+                mode = STUCK
+                x = np.array(x, dtype=float)
+                x[vel] = 0.0
+            tau, x, ts, xs = flow.advance(mode, x, uk,
+                                          min(remaining, substep) if forced else remaining,
+                                          substep, detect=not forced)
+            if forced:
+                zero_run = 0
+                times.extend(tk + np.asarray(ts))
+                states.extend(xs)
+                inputs_out.extend([uk] * len(ts))
+                trace.extend([mode] * len(ts))
+                step = min(remaining, substep)
+                tk, remaining = tk + step, remaining - step
+                if remaining <= 1e-14 * (t[-1] - t[0]):
+                    break
+                mode = modes.after_zero_velocity(x, uk)
+                continue
             times.extend(tk + np.asarray(ts))
             states.extend(xs)
             inputs_out.extend([uk] * len(ts))
@@ -308,6 +337,7 @@ def simulate_friction(sys, time, inputs, friction=None, initial_state=0, *, x0=N
                 new = modes.after_zero_velocity(x, uk)
                 kind = "stick" if new == STUCK else "reversal"
             events.append((float(tk + tau), kind))
+            zero_run = zero_run + 1 if tau == 0 else 0
             trace[-1] = new
             mode = new
             tk, remaining = tk + tau, remaining - tau

@@ -57,3 +57,37 @@ def test_paper_command_writes_figures(tmp_path, capsys):
     assert code == 0
     assert len(list(tmp_path.glob("*.png"))) == 5
     assert "Figure 3" in out and "Figure 9" in out
+
+
+def test_design_json_refined(capsys):
+    code, out, _ = run(["design", "--masses", "1", "1", "--springs", "1", "--umax", "1",
+                        "--distance", "1", "--samples", "80", "--json"], capsys)
+    data = json.loads(out)
+    assert code == 0
+    ref = data["refined"]
+    assert ref["switch_times"] == pytest.approx([1.0026784, 2.1089333, 3.2151881], abs=1e-6)
+    assert ref["tf"] == pytest.approx(4.2178665, abs=1e-6) and ref["tf"] <= data["tf"]
+    assert data["pulses"][0]["start"] == 0 and data["pulses"][0]["amplitude"] == pytest.approx(1)
+
+
+def test_baseline_json(capsys):
+    code, out, _ = run(["baseline", "--masses", "80", "100", "--coulomb", "111", "--force",
+                        "500", "--distance", "0.001", "--json"], capsys)
+    data = json.loads(out)
+    tp = (2 * 0.001 * 180 * 111 / (500 * 389)) ** 0.5
+    assert code == 0 and data["pulse_width"] == pytest.approx(tp)
+    assert data["stop_time"] == pytest.approx(tp * 500 / 111)
+
+
+def test_baseline_bad_force(capsys):
+    code, out, err = run(["baseline", "--masses", "80", "100", "--coulomb", "111", "--force",
+                          "50", "--distance", "0.001"], capsys)
+    assert code == 2 and "exceed the Coulomb" in err
+
+
+def test_map_writes_plot(tmp_path, capsys):
+    png = tmp_path / "map.png"
+    code, out, _ = run(["map", "--masses", "80", "100", "--springs", "111111.1111", "--static",
+                        "137", "--coulomb", "111", "--umax", "500", "--points", "3",
+                        "--samples", "80", "--out", str(png)], capsys)
+    assert code == 0 and png.exists() and "region" in out

@@ -1,0 +1,153 @@
+"""Switching map of the positive-pulse design against displacement (Figure 10)."""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .design import design_rest_to_rest, rigid_translation
+from .exceptions import CtrlfricError
+from .parallel import map_sweep
+from .pulses import COMPENSATION
+
+__all__ = ["switching_map", "SwitchingMap", "classify_region"]
+
+REGIONS = ("I", "II", "III")
+
+
+def classify_region(result):
+    """Region of a positive-pulse design as Section 4 defines them.
+
+    ``'I'``: the body sticks and static friction alone holds it (two positive
+    pulses, no compensation); ``'II'``: the body sticks and the spring force
+    must be compensated to keep it stuck; ``'III'``: the velocity stays
+    positive throughout (no stiction).
+
+    Parameters
+    ----------
+    result : DesignResult
+
+    Returns
+    -------
+    str
+    """
+    if not result.stuck.any():
+        return "III"
+    if any(kind == COMPENSATION for _, _, kind, _ in result.pulses.segments()):
+        return "II"
+    return "I"
+
+
+def _point(args):
+    sys, friction, umax, d, num_samples, desensitize = args
+    res = design_rest_to_rest(sys, rigid_translation(sys, d), umax=umax, friction=friction,
+                              positive=True, num_samples=num_samples, desensitize=desensitize)
+    return (res.tf, res.switch_times, classify_region(res), res.success, res.lp_solves,
+            res.design_seconds)
+
+
+@dataclass
+class SwitchingMap:
+    """Switch times and final times of positive-pulse designs (Figure 10).
+
+    Attributes
+    ----------
+    distances : ndarray
+    tf : ndarray
+    switch_times : list of ndarray
+    regions : list of str
+        ``'I'``, ``'II'`` or ``'III'`` per distance (:func:`classify_region`).
+    success : ndarray of bool
+    lp_solves : ndarray of int
+    design_seconds : ndarray
+    """
+
+    distances: np.ndarray
+    tf: np.ndarray
+    switch_times: list
+    regions: list
+    success: np.ndarray
+    lp_solves: np.ndarray
+    design_seconds: np.ndarray
+
+    def table(self):
+        """Printable table: distance, region, t_f, switch times."""
+        lines = [f"{'d (m)':>10} {'region':>6} {'t_f (s)':>10}  switch times (s)"]
+        for d, r, tf, sw in zip(self.distances, self.regions, self.tf, self.switch_times,
+                                strict=True):
+            lines.append(f"{d:>10.4g} {r:>6} {tf:>10.5f}  " + " ".join(f"{t:.5f}" for t in sw))
+        return "\n".join(lines)
+
+    def plot(self, ax=None):
+        """Switch times and t_f against displacement, regions shaded; return the figure."""
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            _, ax = plt.subplots(figsize=(7, 4.5))
+        d = self.distances
+        nmax = max((len(s) for s in self.switch_times), default=0)
+        for j in range(nmax):
+            ys = np.array([s[j] if len(s) > j else np.nan for s in self.switch_times])
+            ax.plot(d, ys, "o-", ms=3, label=f"t{j + 1}")
+        ax.plot(d, self.tf, "k.-", label="t_f")
+        colors = {"I": "C0", "II": "C1", "III": "C2"}
+        for i, r in enumerate(self.regions):
+            lo = d[i] if i == 0 else np.sqrt(d[i - 1] * d[i])
+            hi = d[i] if i == len(d) - 1 else np.sqrt(d[i] * d[i + 1])
+            ax.axvspan(lo, hi, color=colors[r], alpha=0.12, lw=0)
+        for r in REGIONS:
+            idx = [i for i, x in enumerate(self.regions) if x == r]
+            if idx:
+                ax.text(np.sqrt(d[idx[0]] * d[idx[-1]]), ax.get_ylim()[1] * 0.95,
+                        f"Region {r}", ha="center", va="top")
+        ax.set_xscale("log")
+        ax.set_xlabel("displacement d (m)")
+        ax.set_ylabel("time (s)")
+        ax.legend(fontsize="small", loc="upper left")
+        return ax.figure
+
+
+def switching_map(sys, friction, umax, distances=None, *, num_samples=200,
+                  desensitize=None, executor=None, progress=True):
+    """Positive-pulse designs over a range of displacements (Figure 10).
+
+    Parameters
+    ----------
+    sys : control.StateSpace or MassSpringChain
+    friction : Friction
+    umax : float
+    distances : array_like, optional
+        Displacements; default 24 values from 1e-4 to 0.1 m (log spaced).
+    num_samples : int
+        LP samples per design.
+    desensitize : str, optional
+        As in :func:`ctrlfric.design_rest_to_rest`.
+    executor : concurrent.futures.Executor, optional
+        Spread the designs over a process pool or a dask cluster
+        (:func:`ctrlfric.parallel.map_sweep`).
+    progress : bool
+        Progress bar on stderr when the sweep takes more than a second.
+
+    Returns
+    -------
+    SwitchingMap
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> ex = cf.paper.two_mass_example()
+    >>> m = cf.switching_map(ex.sys, ex.friction, ex.umax, [0.001, 0.1], num_samples=100,
+    ...                      progress=False)
+    >>> m.regions
+    ['I', 'III']
+    """
+    d = np.logspace(-4, -1, 24) if distances is None else np.asarray(distances, float).ravel()
+    if d.size == 0 or np.any(~np.isfinite(d)) or np.any(d <= 0):
+        raise CtrlfricError("distances must be positive finite displacements")
+    rows = map_sweep(_point, [(sys, friction, umax, float(x), num_samples, desensitize)
+                              for x in d], executor=executor, progress=progress,
+                     label="switching map")
+    return SwitchingMap(distances=d, tf=np.array([r[0] for r in rows]),
+                        switch_times=[np.asarray(r[1]) for r in rows],
+                        regions=[r[2] for r in rows], success=np.array([r[3] for r in rows]),
+                        lp_solves=np.array([r[4] for r in rows]),
+                        design_seconds=np.array([r[5] for r in rows]))
