@@ -125,6 +125,7 @@ class DesignResult(OptimizeResult):
             f"  stuck intervals: {int(np.sum(self.stuck))} of {self.num_samples}",
             f"  linear final-state error (relative): {self.final_state_error:.2e}",
             f"  nonlinear final position error (relative): {v['nonlinear_position_error']:.2e}",
+            f"  nonlinear backward travel (relative): {v['nonlinear_backward_travel']:.2e}",
         ]
         if self.residual_energy is not None:
             lines.append(f"  nonlinear residual energy: {self.residual_energy:.3e} J")

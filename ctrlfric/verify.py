@@ -87,6 +87,8 @@ def verify_input(plant, sys, friction, time, raw_inputs, equivalent_inputs,
         ``nonlinear_final_state`` and ``nonlinear_final_state_error`` (the
         equivalent input through the stick-slip simulator),
         ``nonlinear_position_error`` (largest position error relative to the
+        move length), ``nonlinear_backward_travel`` (distance the frictional
+        body slides against the manoeuvre between samples, relative to the
         move length), ``residual_energy`` (J, None without M and K),
         ``residual_energy_ratio`` (relative to ``1/2 M_tot (L / t_f)^2``),
         ``response`` (the simulation) and ``passed``.
@@ -108,6 +110,9 @@ def verify_input(plant, sys, friction, time, raw_inputs, equivalent_inputs,
     vel = states[plant.velocity_index, 1:-1] * direction
     resp = simulate_friction(sys, time, equivalent_inputs, friction, x0)
     xn = resp.final_state
+    vn = direction * resp.states[plant.velocity_index]
+    backward = float(np.sum(np.diff(resp.time) * np.maximum(0.0, -0.5 * (vn[1:] + vn[:-1])))
+                     / length) if friction is not None else 0.0
     nl_error = xn - xf
     if plant.M is not None:
         pos_error = float(np.max(np.abs(nl_error[:plant.npositions])) / length)
@@ -119,7 +124,7 @@ def verify_input(plant, sys, friction, time, raw_inputs, equivalent_inputs,
         energy, energy_ratio = None, None
     passed = bool(linear_error <= linear_rtol and violation <= 1e-6
                   and (friction is None or vel.size == 0 or vel.min() >= 0)
-                  and pos_error <= position_rtol
+                  and pos_error <= position_rtol and backward <= position_rtol
                   and (energy_ratio is None or energy_ratio <= energy_rtol))
     return {
         "linear_error": linear_error,
@@ -128,6 +133,7 @@ def verify_input(plant, sys, friction, time, raw_inputs, equivalent_inputs,
         "nonlinear_final_state": xn,
         "nonlinear_final_state_error": nl_error,
         "nonlinear_position_error": pos_error,
+        "nonlinear_backward_travel": backward,
         "residual_energy": energy,
         "residual_energy_ratio": energy_ratio,
         "response": resp,
