@@ -18,7 +18,7 @@ from .friction import Friction
 from .pulses import PulseSequence
 from .refine import RefinedDesign, refine
 from .result import DesignResult
-from .robust import RangeRobustness
+from .robust import RangeRobustness, RobustTradeoff, robust_tradeoff
 from .sensitivity import SensitivityModel, augment_sensitivity
 from .simulate import FrictionResponseData, simulate_friction
 from .switching import SwitchingMap, classify_region, switching_map
@@ -35,6 +35,7 @@ __all__ = [
     "compare_pulse_designs", "PulseComparison", "switching_map", "SwitchingMap",
     "classify_region", "augment_sensitivity", "SensitivityModel",
     "residual_energy_sweep", "residual_energy_plot", "RangeRobustness",
+    "robust_tradeoff", "RobustTradeoff",
     "CtrlfricError", "ModelError", "NonCollocatedError", "InfeasibleError", "SolverError",
     "VerificationWarning",
     "config", "paper", "plant",

@@ -201,3 +201,14 @@ def test_range_robust_bad_spec():
     with pytest.raises(cf.CtrlfricError, match="not both"):
         cf.design_rest_to_rest(ex.sys, [1, 1, 0, 0], umax=1, desensitize="k",
                                robust=cf.RangeRobustness())
+
+
+def test_robust_tradeoff_figure():
+    sys = cf.mass_spring_chain([1, 1], 1.0)
+    tr = cf.robust_tradeoff(sys, [1, 1, 0, 0], umax=1, tolerances=(0.05, 0.01),
+                            num_samples=100)
+    assert tr.labels == ["regular", "sensitivity (k)", "range tol=0.05", "range tol=0.01"]
+    assert tr.tf[0] < tr.tf[2] < tr.tf[3]          # tighter box, longer manoeuvre
+    assert tr.worst_energy[3] < tr.worst_energy[2] < tr.worst_energy[0]
+    assert tr.energies.shape == (4, 4)
+    assert tr.plot() is not None and "range tol=0.01" in tr.table()
