@@ -1,14 +1,41 @@
-"""Sphinx configuration for ctrlfric (skeleton; see issue on documentation)."""
+"""Sphinx configuration for ctrlfric.
+
+The guide pages, the gallery and the comparison page are jupytext
+percent-format ``.py`` notebooks executed by myst-nb at every build, so their
+numbers and figures always come from the current code.  The build works
+offline; intersphinx is enabled only when ``CTRLFRIC_INTERSPHINX`` is set.
+"""
 
 import os
 
 project = "ctrlfric"
 author = "ctrlfric developers"
-extensions = ["sphinx.ext.autodoc", "sphinx.ext.autosummary", "numpydoc"]
+copyright = "2026, ctrlfric developers"
+extensions = [
+    "sphinx.ext.autodoc",
+    "sphinx.ext.autosummary",
+    "sphinx.ext.mathjax",
+    "numpydoc",
+    "myst_nb",
+]
 autosummary_generate = True
 numpydoc_show_class_members = False
-exclude_patterns = ["_build", "conf.py"]
+numpydoc_class_members_toctree = False
+exclude_patterns = ["_build", "conf.py", "**.ipynb_checkpoints"]
+source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".py": "myst-nb"}
+nb_custom_formats = {".py": ["jupytext.reads", {"fmt": "py:percent"}]}
+nb_execution_mode = "force"
+nb_execution_raise_on_error = True
+nb_execution_timeout = 600
+nb_merge_streams = True
 html_theme = "alabaster"
+html_static_path = []
+suppress_warnings = ["mystnb.unknown_mime_type"]
+
 if os.environ.get("CTRLFRIC_INTERSPHINX"):
     extensions.append("sphinx.ext.intersphinx")
-    intersphinx_mapping = {"python": ("https://docs.python.org/3", None)}
+    intersphinx_mapping = {
+        "python": ("https://docs.python.org/3", None),
+        "numpy": ("https://numpy.org/doc/stable", None),
+        "control": ("https://python-control.readthedocs.io/en/latest", None),
+    }

@@ -1,0 +1,72 @@
+# %% [markdown]
+# # Comparison with the rigid-body baseline and python-control
+#
+# The same frictionless manoeuvre, the floating oscillator (`m1 = m2 = k = 1`,
+# `|u| <= 1`, both masses move by 1), solved three ways.  All numbers below
+# are measured when this page is built.
+#
+# * ctrlfric: minimum-time LP with `N = 400`, then {func}`ctrlfric.refine`.
+# * python-control: {func}`control.optimal.solve_optimal_trajectory` with a
+#   terminal equality constraint and the input bound, at the final time that
+#   ctrlfric found (python-control has no minimum-time search of its own), and
+#   at 5 % more time.
+# * the rigid-body bang-bang input, which ignores the spring.
+
+# %%
+import time
+
+import control as ct
+import numpy as np
+
+import ctrlfric as cf
+
+ex = cf.paper.floating_oscillator()
+sys, chain = ex.sys, ex.chain
+target = np.array([1.0, 1.0, 0.0, 0.0])
+rows = []
+
+t0 = time.perf_counter()
+res = cf.design_rest_to_rest(sys, target, umax=1, num_samples=400)
+ref = cf.refine(res)
+seconds = time.perf_counter() - t0
+sim = cf.simulate_friction(sys, ref.pulses.breakpoints, ref.pulses.amplitudes)
+rows.append(("ctrlfric LP + refine", ref.tf, seconds, cf.residual_energy(chain, sim.final_state,
+                                                                         target), True))
+
+# %%
+for factor in (1.0, 1.05):
+    tf = ref.tf * factor
+    timepts = np.linspace(0, tf, 41)
+    cost = ct.optimal.quadratic_cost(sys, None, np.array([[1e-3]]))
+    t0 = time.perf_counter()
+    ocp = ct.optimal.solve_optimal_trajectory(
+        sys, timepts, np.zeros(4), cost,
+        trajectory_constraints=[ct.optimal.input_range_constraint(sys, [-1], [1])],
+        terminal_constraints=[ct.optimal.state_range_constraint(sys, target, target)],
+        print_summary=False)
+    seconds = time.perf_counter() - t0
+    # python-control holds inputs linearly between time points: simulate that input
+    fine = np.linspace(0, tf, 4001)
+    u = np.interp(fine, ocp.time, np.asarray(ocp.inputs).ravel())
+    out = ct.forced_response(sys, fine, u, X0=np.zeros(4))
+    energy = cf.residual_energy(chain, out.states[:, -1], target)
+    rows.append((f"solve_optimal_trajectory, t_f x {factor}", tf, seconds, energy,
+                 bool(ocp.success)))
+
+# %%
+M = float(chain.masses.sum())
+t_half = np.sqrt(M * 1.0 / 1.0)  # accelerate half way with a = u/M, then brake
+rigid = cf.PulseSequence([0, t_half, 2 * t_half], [1.0, -1.0])
+sim = cf.simulate_friction(sys, rigid.breakpoints, rigid.amplitudes)
+rows.append(("rigid-body bang-bang", rigid.tf, 0.0,
+             cf.residual_energy(chain, sim.final_state, target), True))
+
+print(f"{'method':<38} {'t_f (s)':>9} {'solve (s)':>10} {'E_res (J)':>11} success")
+for name, tf, sec, e, ok in rows:
+    print(f"{name:<38} {tf:>9.5f} {sec:>10.3f} {e:>11.3e} {ok}")
+
+# %% [markdown]
+# The rigid-body input is fastest but leaves the spring vibrating.  At the
+# minimum time the terminal-constrained NLP of python-control has (almost) no
+# feasible interior, so its solver may fail there and needs extra time to
+# succeed; the LP finds the minimum time and its exact switch times directly.

@@ -1,0 +1,56 @@
+# %% [markdown]
+# # Designing a rest-to-rest input
+#
+# {func}`ctrlfric.design_rest_to_rest` samples the input on `N` intervals and
+# finds the smallest final time at which a linear program reaches the target
+# at rest (paper Eqs. 4-13).  Without friction this is the classic
+# time-optimal LP; with friction the frictional body's velocity is kept
+# positive.
+
+# %%
+import control as ct
+import numpy as np
+
+import ctrlfric as cf
+
+sys = cf.mass_spring_chain([1.0, 1.0], 1.0)   # floating oscillator, a ct.StateSpace
+res = cf.design_rest_to_rest(sys, [1, 1, 0, 0], umax=1, num_samples=200)
+print(res.summary())
+
+# %% [markdown]
+# The result is a {class}`scipy.optimize.OptimizeResult` like python-control's
+# `OptimalControlResult`.  `res.response()` gives the LP prediction as a
+# {class}`control.TimeResponseData`:
+
+# %%
+t, y = res.response()
+print(t.shape, y.shape, res.inputs[:3], res.switch_times)
+
+# %% [markdown]
+# ## Accuracy and cost
+#
+# `tf` exceeds the sampled minimum by at most `tf_rtol * tf` (default 1e-7);
+# the final-state error of the returned input, propagated independently, is
+# about 1e-8 of the move.  The sampled minimum converges to the continuous one
+# as `N` grows:
+
+# %%
+for N in (50, 100, 200, 400, 800):
+    r = cf.design_rest_to_rest(sys, [1, 1, 0, 0], umax=1, num_samples=N)
+    print(f"N = {N:4d}  t_f = {r.tf:.6f}  LPs = {r.lp_solves:2d}  "
+          f"{1e3 * r.design_seconds:6.1f} ms")
+
+# %% [markdown]
+# ## Any state-space plant
+#
+# A plain `ct.ss` works when its single input enters one velocity equation; a
+# plant whose input pushes two bodies is refused (friction must be
+# collocated, paper Section 2):
+
+# %%
+A = np.zeros((4, 4))
+A[:2, 2:] = np.eye(2)
+try:
+    cf.design_rest_to_rest(ct.ss(A, [[0], [0], [1], [1]], np.eye(4), 0), [1, 1, 0, 0], umax=1)
+except cf.NonCollocatedError as err:
+    print("NonCollocatedError:", str(err)[:90], "...")
