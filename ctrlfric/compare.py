@@ -38,6 +38,13 @@ class PulseComparison:
     distance : float
     designs : list of DesignResult
         The regular and the desensitized positive-pulse designs.
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> cmp = cf.compare_pulse_designs(num_samples=120)
+    >>> print(cmp.table().splitlines()[0].split()[:2])
+    ['input', 'plant']
     """
 
     names: list

@@ -27,6 +27,13 @@ def stuck_intervals(frictional_velocity, velocity_floor, tolerance):
     Returns
     -------
     stuck, arriving : ndarray of bool, shape (N,)
+
+    Examples
+    --------
+    >>> import numpy as np, ctrlfric as cf
+    >>> stuck, arriving = cf.stuck_intervals(np.array([0, 2, 1e-6, 1e-6, 3]), 1e-6, 1e-9)
+    >>> stuck.tolist(), arriving.tolist()
+    ([False, False, True, False], [False, True, False, False])
     """
     v = np.asarray(frictional_velocity, dtype=float)
     low = v <= velocity_floor + tolerance

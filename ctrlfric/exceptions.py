@@ -16,7 +16,17 @@ __all__ = [
 
 
 class CtrlfricError(ValueError):
-    """Base class of every error raised by ctrlfric for bad input."""
+    """Base class of every error raised by ctrlfric for bad input.
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> try:
+    ...     cf.Friction(static=1, coulomb=2)
+    ... except cf.CtrlfricError as err:
+    ...     print(type(err).__name__)
+    ModelError
+    """
 
 
 class ModelError(CtrlfricError):

@@ -71,6 +71,15 @@ class RefinedDesign(OptimizeResult):
     response : FrictionResponseData
     design : DesignResult
         The sampled design that was refined.
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> res = cf.design_rest_to_rest(cf.mass_spring_chain([1, 1], 1.0), [1, 1, 0, 0],
+    ...                              umax=1, num_samples=40)
+    >>> ref = res.refine()
+    >>> ref.success, ref.method, ref.tf <= res.tf
+    (True, 'newton', True)
     """
 
     def plot(self, ax=None):

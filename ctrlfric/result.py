@@ -60,6 +60,15 @@ class DesignResult(OptimizeResult):
         Every figure of :func:`ctrlfric.verify.verify_input`.
     nonlinear_response : FrictionResponseData
         The stick-slip simulation of the equivalent input.
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> res = cf.design_rest_to_rest(cf.mass_spring_chain([1, 1], 1.0), [1, 1, 0, 0],
+    ...                              umax=1, num_samples=60)
+    >>> res.success, res.inputs.shape, res.states.shape
+    (True, (60,), (4, 61))
+    >>> t, y = res.response()
     """
 
     @classmethod

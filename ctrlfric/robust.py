@@ -125,6 +125,16 @@ class RobustTradeoff:
     energies : ndarray, shape (ndesigns, nfactors)
     factors : ndarray
     designs : list of DesignResult
+
+    Examples
+    --------
+    See :func:`robust_tradeoff`.
+
+    >>> import ctrlfric as cf
+    >>> tr = cf.robust_tradeoff(cf.mass_spring_chain([1, 1], 1.0), [1, 1, 0, 0], umax=1,
+    ...                         tolerances=(0.05,), num_samples=60)
+    >>> bool(tr.tf[0] < tr.tf[2])
+    True
     """
 
     labels: list

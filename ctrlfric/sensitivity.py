@@ -72,6 +72,13 @@ class SensitivityModel:
         move of mass ``j`` (integrate Eq. 19 with the mass term), so no input
         can zero it: a heavier mass shifts the whole chain.  Only the
         vibration (the deformation sensitivities) is desensitized.
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> aug = cf.augment_sensitivity(cf.MassSpringChain([1, 1, 1], 1.0), ['k1', 'm2'])
+    >>> aug.blocks, aug.free_final
+    ([('k1', 6), ('m2', 6)], [12])
     """
 
     sys: ct.StateSpace

@@ -50,6 +50,14 @@ class FrictionResponseData(ct.TimeResponseData):
         mode changes.
     final_state : ndarray
         State at the last time point.
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> resp = cf.simulate_friction(cf.mass_spring_chain([1.0], []), [0, 1], [1.0],
+    ...                             cf.Friction(1.5, 1.0))
+    >>> resp.mode.tolist(), resp.stuck_time
+    ([0, 0], 1.0)
     """
 
     def __init__(self, *args, mode=None, events=None, **kwargs):

@@ -70,6 +70,15 @@ def residual_energy_plot(results, parameter="k", factors=None, labels=None, ax=N
     Returns
     -------
     matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> sys = cf.mass_spring_chain([1, 1], 1.0)
+    >>> res = cf.design_rest_to_rest(sys, [1, 1, 0, 0], umax=1, num_samples=60)
+    >>> fig = cf.residual_energy_plot([res], 'k', [0.9, 1.1])
+    >>> fig.axes[0].get_xlabel()
+    'error in k (%)'
     """
     import matplotlib.pyplot as plt
 

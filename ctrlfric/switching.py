@@ -29,6 +29,15 @@ def classify_region(result):
     Returns
     -------
     str
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> ex = cf.paper.two_mass_example()
+    >>> res = cf.design_rest_to_rest(ex.sys, cf.rigid_translation(ex.sys, 0.001), umax=500,
+    ...                              friction=ex.friction, positive=True, num_samples=100)
+    >>> cf.classify_region(res)
+    'I'
     """
     if not result.stuck.any():
         return "III"
@@ -59,6 +68,14 @@ class SwitchingMap:
     success : ndarray of bool
     lp_solves : ndarray of int
     design_seconds : ndarray
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> ex = cf.paper.two_mass_example()
+    >>> m = cf.switching_map(ex.sys, ex.friction, 500, [0.05], num_samples=80, progress=False)
+    >>> m.regions, len(m.switch_times[0])
+    (['III'], 3)
     """
 
     distances: np.ndarray
