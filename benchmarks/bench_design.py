@@ -1,7 +1,7 @@
 """Time the paper's two-mass design at several sample counts.
 
 Run: ``python benchmarks/bench_design.py`` (prints N, LP count and seconds).
-Targets on a 2-core machine: <= 0.15 s at N = 400 (t_f to 1e-7 relative),
+Targets on a 2-core machine: <= 0.15 s at N = 400 (t_f to 1e-7 relative here; the issue asks 1e-6),
 <= 3 s at N = 3200.  ``design_seconds`` covers the t_f search, the exact LP
 and the equivalent control, not the verification (reported separately).
 """

@@ -115,7 +115,9 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     solver : {'clarabel', 'highs'}, optional
         LP backend (:mod:`ctrlfric.lpsolvers`).
     tf_rtol : float, optional
-        Relative tolerance of the minimum-time search (default 1e-7).
+        Relative tolerance of the minimum-time search (default 1e-7; the
+        final time then sits so close to the minimum that the interior-point
+        solution is clean bang-bang).
     velocity_epsilon : float, optional
         ``eps`` of Eq. (10) relative to ``L / T`` (``L`` the move length,
         ``T`` the rigid-body time); default 1e-6.

@@ -18,7 +18,10 @@ continuous time:
     that the nonlinear stick-slip simulation itself ends at rest at the target
     and the frictional body never travels backwards (least squares on
     :func:`ctrlfric.simulate_friction`, with the backward travel as one more
-    residual).
+    residual), within the LP's final time.  A compensation segment holds the
+    stuck body with the force that cancels its spring force; it starts where
+    the simulated body comes to rest and ends once static friction can hold
+    the body with a margin of ``HOLD_MARGIN``.
 
 Every refined profile is verified: the amplitudes stay the design's levels
 (so the bounds hold), and the refined input is run through the stick-slip
@@ -211,27 +214,180 @@ def _newton(result, structure, max_iter, tol):
     return d, float(np.max(np.abs(((x - xf) / scale)[rows]))), it
 
 
-def _shoot(result, structure, max_iter, tol):
-    """Least squares on the nonlinear simulation's final state."""
-    sys = result.sys
+#: a compensation segment ends only when the spring force is this far inside the
+#: stiction band (the paper, Section 3: switching off near the bound risks motion)
+HOLD_MARGIN = 1e-3
+
+
+def _hold_forces(plant, x_start, edges):
+    """Mean input over each piece that holds the stuck body (cancels its spring force).
+
+    While the body is stuck the rest of the plant evolves as ``x' = A0 x``
+    (its velocity row zeroed) whatever the input, so the force to cancel is
+    known: ``u = -A[vel] x(t) / gain``, averaged over each piece.
+    """
+    vel = plant.velocity_index
+    A0 = plant.A.copy()
+    A0[vel] = 0.0
+    nx = A0.shape[0]
+    aug = np.zeros((2 * nx, 2 * nx))
+    aug[:nx, :nx] = A0
+    aug[:nx, nx:] = np.eye(nx)
+    row = plant.A[vel] / plant.input_gain
+    out = []
+    for t0, t1 in zip(edges[:-1], edges[1:], strict=True):
+        E0, E1 = expm(aug * (t0 - edges[0])), expm(aug * (t1 - edges[0]))
+        integral = (E1[:nx, nx:] - E0[:nx, nx:]) @ x_start
+        out.append(-row @ integral / (t1 - t0))
+    return np.array(out)
+
+
+def _simulate_structure(result, structure, durations, hold=True):
+    """Simulate the structure; compensation pieces hold the body (see _hold_forces).
+
+    Returns the PulseSequence actually applied and the simulation.
+    """
+    sys, fr, plant = result.sys, result.friction, result.plant
+    x = np.asarray(result.initial_state, float)
+    t0 = 0.0
+    bps, amps, kinds = [0.0], [], []
+    times, states, modes, events = [], [], [], []
+
+    def run(edges, values):
+        nonlocal x
+        sim = simulate_friction(sys, edges - edges[0], values, fr, x)
+        times.append(edges[0] + sim.time)
+        states.append(sim.states)
+        modes.append(sim.mode)
+        events.extend((edges[0] + t, k) for t, k in sim.events)
+        x = sim.final_state
+
+    pending_e, pending_a = [0.0], []
+    for (kind, levels, frac, _), dur in zip(structure, durations, strict=True):
+        if dur <= 0:
+            continue
+        edges = t0 + dur * np.r_[0.0, np.cumsum(frac)]
+        if kind == COMPENSATION:
+            if pending_a:
+                run(np.asarray(pending_e), np.asarray(pending_a))
+            values = _hold_forces(plant, x, edges) if hold else np.asarray(levels, float)
+            run(edges, values)
+            pending_e, pending_a = [edges[-1]], []
+        else:
+            values = np.asarray(levels, float)
+            pending_e.append(edges[-1])
+            pending_a.append(values[0])
+        for e, a in zip(edges[1:], values, strict=True):
+            bps.append(float(e))
+            amps.append(float(a))
+            kinds.append(kind)
+        t0 = edges[-1]
+    if pending_a:
+        run(np.asarray(pending_e), np.asarray(pending_a))
+    seq = PulseSequence(bps, amps, kinds)
+    return seq, (np.concatenate(times), np.hstack(states), events, x)
+
+
+def _align_compensation(result, structure, durations):
+    """Start every compensation segment where the body actually comes to rest.
+
+    The LP reaches its velocity floor on a sample; the stick-slip body stops
+    somewhat earlier or later.  Holding it from the true instant is what the
+    LP's compensation means, and it starts the shooting next to a solution.
+    """
+    d = durations.copy()
+    for k, seg in enumerate(structure):
+        if seg[0] != COMPENSATION or k == 0 or structure[k - 1][0] == COMPENSATION:
+            continue
+        start_prev = float(np.sum(d[:k - 1]))
+        trial = d[:k].copy()
+        trial[-1] *= 2.0  # let the previous segment run on until the body stops
+        _, (_, _, events, _) = _simulate_structure(result, structure[:k], trial)
+        stops = [t for t, kind in events if kind in ("stick", "reversal") and t > start_prev]
+        if stops:
+            d[k - 1] = stops[0] - start_prev
+        # hold until static friction alone can take over with a margin, then switch off
+        if result.friction is not None and k + 1 < len(structure):
+            _, (_, _, _, x_hold) = _simulate_structure(result, structure[:k], d[:k])
+            start = float(np.sum(d[:k]))
+            grid = start + np.linspace(0.0, 3.0 * d[k], 601)
+            force = np.abs(_hold_forces(result.plant, x_hold, grid))
+            limit = (1.0 - HOLD_MARGIN) * result.friction.static
+            beyond = np.flatnonzero(force > limit)
+            if beyond.size and beyond[-1] + 1 < force.size:
+                new_end = grid[beyond[-1] + 1]
+                grow = new_end - (start + d[k])
+                if grow > 0 and d[k + 1] > grow:
+                    d[k] += grow
+                    d[k + 1] -= grow
+    return d
+
+
+def _shoot(result, structure, max_iter, tol, *, hold, align, keep_tf):
+    """Least squares on the nonlinear simulation's final state and backward travel.
+
+    ``hold``: compensation pieces hold the stuck body (else the LP's values,
+    stretched with their segment); ``align``: start from
+    :func:`_align_compensation`; ``keep_tf``: the input may not end later
+    than the sampled design.
+    """
     L, scale = _scale(result, result.tf)
     d0 = np.array([s[3] for s in structure], dtype=float)
-
+    if align:
+        d0 = _align_compensation(result, structure, d0)
     vel = result.plant.velocity_index
+    T = result.tf
 
-    def residual(d):
-        seq = _sequence(structure, d)
-        sim = simulate_friction(sys, seq.breakpoints, seq.amplitudes, result.friction,
-                                result.initial_state)
+    def full(x):
+        return np.r_[x, T - np.sum(x)] if keep_tf else np.asarray(x, float)
+
+    calls = [0]
+
+    def residual(x):
+        calls[0] += 1
+        d = full(x)
+        late = max(0.0, -d[-1]) / T
+        d[-1] = max(d[-1], 0.0)
+        _, (t, X, _, xf) = _simulate_structure(result, structure, d, hold)
         # distance travelled backwards: zero unless the body reverses (it must not)
-        v = result.direction * sim.states[vel]
-        back = np.sum(np.diff(sim.time) * np.maximum(0.0, -0.5 * (v[1:] + v[:-1]))) / L
-        return np.r_[(sim.final_state - result.final_state) / scale, back]
+        v = result.direction * X[vel]
+        back = np.sum(np.diff(t) * np.maximum(0.0, -0.5 * (v[1:] + v[:-1]))) / L
+        r = np.r_[(xf - result.final_state) / scale, back, late]
+        if np.max(np.abs(r)) < max(tol, SHOOTING_TOL):
+            raise _Converged(x, r)
+        return r
 
-    sol = least_squares(residual, d0, bounds=(0.0, np.inf), method="trf", x_scale=d0 + 1e-12,
-                        xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=max_iter * (d0.size + 1),
-                        diff_step=1e-7)
-    return sol.x, float(np.max(np.abs(sol.fun))), int(sol.nfev)
+    x0 = d0[:-1] if keep_tf else d0
+    try:
+        sol = least_squares(residual, x0, bounds=(0.0, np.inf), method="trf",
+                            x_scale=x0 + 1e-12, xtol=1e-15, ftol=1e-15, gtol=1e-15,
+                            max_nfev=max_iter * (d0.size + 1), diff_step=1e-7)
+        x, r = sol.x, sol.fun
+    except _Converged as done:
+        x, r = done.x, done.r
+    d = full(x)
+    d[-1] = max(d[-1], 0.0)
+    return d, float(np.max(np.abs(r))), calls[0]
+
+
+class _Converged(Exception):
+    """Raised inside the residual once the target is met (least_squares has no callback)."""
+
+    def __init__(self, x, r):
+        super().__init__()
+        self.x, self.r = np.array(x, dtype=float), r
+
+
+#: shooting stops once the scaled final error and backward travel are below this
+SHOOTING_TOL = 1e-9
+
+#: shooting strategies, tried in order until one verifies
+SHOOTING_STRATEGIES = (
+    {"hold": False, "align": False, "keep_tf": True},
+    {"hold": False, "align": False, "keep_tf": False},
+    {"hold": True, "align": True, "keep_tf": True},
+    {"hold": True, "align": True, "keep_tf": False},
+)
 
 
 def refine(result, method="auto", *, max_iter=50, tol=1e-12, dense_points=2000):
@@ -267,7 +423,10 @@ def refine(result, method="auto", *, max_iter=50, tol=1e-12, dense_points=2000):
     taken (the durations nearest the LP's).  The shooting method moves the
     pieces of a compensation segment with its ends (stretching them).  For a
     desensitized design, Newton also zeroes the sensitivity states; shooting
-    matches only the physical final state.
+    matches only the physical final state.  In shooting, a compensation
+    segment applies the force that holds the stuck body (it cancels the
+    spring force, computed from the simulated state), as the LP's
+    compensation does with its sampled model.
 
     Examples
     --------
@@ -294,9 +453,24 @@ def refine(result, method="auto", *, max_iter=50, tol=1e-12, dense_points=2000):
                             "use method='shooting' for designs with compensation")
     if method == "newton":
         durations, model_residual, iterations = _newton(result, structure, max_iter, tol)
-    else:
-        durations, model_residual, iterations = _shoot(result, structure, max_iter, tol)
-    seq = _sequence(structure, durations)
+        return _verify(result, method, _sequence(structure, durations), model_residual,
+                       iterations, dense_points, {})
+    best = None
+    for strategy in SHOOTING_STRATEGIES:
+        durations, model_residual, iterations = _shoot(result, structure, max_iter, tol,
+                                                       **strategy)
+        seq, _ = _simulate_structure(result, structure, durations, strategy["hold"])
+        out = _verify(result, method, seq, model_residual, iterations, dense_points, strategy)
+        if out.success:
+            return out
+        if best is None or out.residual + out.backward_travel < best.residual + \
+                best.backward_travel:
+            best = out
+    return best
+
+
+def _verify(result, method, seq, model_residual, iterations, dense_points, strategy):
+    """Dense stick-slip check of a refined sequence; build the RefinedDesign."""
     # verification on a dense grid by the stick-slip simulator
     grid = np.union1d(seq.breakpoints, np.linspace(0.0, seq.tf, dense_points))
     u = seq(grid[:-1] + 0.5 * np.diff(grid))
@@ -330,7 +504,7 @@ def refine(result, method="auto", *, max_iter=50, tol=1e-12, dense_points=2000):
     return RefinedDesign(
         success=success, method=method, pulses=seq, tf=tf, switch_times=seq.switch_times,
         residual=residual, model_residual=model_residual, residual_energy=energy,
-        backward_travel=backward,
+        backward_travel=backward, strategy=strategy,
         min_frictional_velocity=float(vel.min()), iterations=iterations, response=sim,
         design=result, message="refined input verified" if success else
         "refined input failed its verification")

@@ -4,11 +4,12 @@ The reach value ``phi(t_f)`` of :class:`ctrlfric.lp.RestToRestLP` rises
 through 1 at the minimum final time.  The search
 
 1. brackets the root on a coarse grid (few samples, cheap LPs) starting from
-   the rigid-body estimate and doubling or halving;
+   the rigid-body estimate, stepping as if ``phi`` grew like ``t_f^2`` (at
+   most doubling or halving);
 2. brackets it again with the requested ``N``, by secant steps from the coarse
    root that use the coarse grid's slope and aim just past the root;
 3. narrows the bracket by regula falsi with the Anderson-Bjorck correction and
-   a guard step, until ``(hi - lo) <= rtol * hi``, where ``phi(lo) < 1 + margin``
+   a guard step, on ``sign(phi) sqrt|phi| - 1`` (nearly linear in ``t_f``), until ``(hi - lo) <= rtol * hi``, where ``phi(lo) < 1 + margin``
    and ``phi(hi) >= 1 + margin`` were both computed, not extrapolated.
 
 The design is then taken at ``hi``: the reported ``t_f`` exceeds the sampled
@@ -63,7 +64,9 @@ class _Counter:
         self.count += 1
         sol = self.lp.solve(tf, N)
         self.history.append((N, tf, sol.phi))
-        return sol.phi - 1.0 - REACH_MARGIN, sol
+        # phi grows about like t_f^2 (a rigid body covers a t_f^2 / 4 fraction), so its
+        # signed square root is nearly linear in t_f: regula falsi converges faster
+        return np.sign(sol.phi) * np.sqrt(abs(sol.phi)) - np.sqrt(1.0 + REACH_MARGIN), sol
 
 
 def _bracket(g, N, guess, tf_max):
@@ -73,16 +76,16 @@ def _bracket(g, N, guess, tf_max):
     if val >= 0:
         hi, ghi, shi = tf, val, sol
         for _ in range(60):
-            tf = hi / 2
+            tf = hi * _growth(shi.phi, down=True)
             val, sol = g(tf, N)
             if val < 0:
                 return tf, val, hi, ghi, shi
             hi, ghi, shi = tf, val, sol
         raise InfeasibleError("the manoeuvre appears feasible at any final time; "
                               "check that initial_state and final_state differ")
-    lo, glo = tf, val
+    lo, glo, slo = tf, val, sol
     while True:
-        tf = 2 * lo
+        tf = lo * _growth(slo.phi, down=False)
         if tf > tf_max:
             raise InfeasibleError(
                 f"the target cannot be reached with t_f up to {tf_max:.4g} s "
@@ -91,7 +94,14 @@ def _bracket(g, N, guess, tf_max):
         val, sol = g(tf, N)
         if val >= 0:
             return lo, glo, tf, val, sol
-        lo, glo = tf, val
+        lo, glo, slo = tf, val, sol
+
+
+def _growth(phi, down):
+    """Step factor towards phi = 1, assuming phi ~ t_f^2, with 10 % overshoot."""
+    if down:
+        return float(np.clip(0.9 / np.sqrt(phi), 0.5, 0.95)) if phi > 0 else 0.5
+    return float(np.clip(1.1 / np.sqrt(phi), 1.05, 2.0)) if phi > 0 else 2.0
 
 
 def _bracket_near(g, N, start, slope, tf_max):
@@ -129,7 +139,7 @@ def _narrow(g, N, lo, glo, hi, ghi, shi, rtol):
     while hi - lo > rtol * hi:
         guard = 0.4 * rtol * hi
         x = hi - ghi * (hi - lo) / (ghi - glo)
-        x = min(max(x, lo + guard), hi - guard)
+        x = float(min(max(x, lo + guard), hi - guard))
         val, sol = g(x, N)
         if val >= 0:
             m = 1 - val / ghi

@@ -135,7 +135,10 @@ def test_several_parameters_and_second_order():
     second = cf.design_rest_to_rest(sys, [1, 1, 1, 0, 0, 0], umax=1, desensitize="k1",
                                     sensitivity_order=2, num_samples=200)
     assert all(r.success for r in (one, two, mass, second))
-    assert two.tf >= one.tf - 1e-9 and mass.tf >= one.tf - 1e-9 and second.tf > one.tf
+    # more conditions never allow a shorter manoeuvre (up to the search's tf_rtol = 1e-7)
+    rtol = cf.config.defaults["design.tf_rtol"]
+    assert two.tf >= one.tf * (1 - 2 * rtol) and mass.tf >= one.tf * (1 - 2 * rtol)
+    assert second.tf > one.tf
     # independent check: the augmented model run on each input ends with zero
     # deformation sensitivities for the parameters it was designed against
     aug = cf.augment_sensitivity(sys, ["k1", "k2", "m2"], eliminate_rigid_body=False)
