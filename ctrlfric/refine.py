@@ -104,29 +104,26 @@ class RefinedDesign(OptimizeResult):
 
 
 def _structure(result):
-    """Segments with exact levels: list of (kind, level or piece values, piece fractions)."""
-    segs = []
-    for start, end, kind, values in result.pulses.segments():
-        if kind == BANG:
-            level = result.umax if np.mean(values) > 0.5 * (result.umax + result.umin) \
-                else result.umin
-            if abs(np.mean(values) - level) > 1e-3 * max(abs(result.umax), abs(result.umin)):
-                level = float(np.mean(values))
-            segs.append((kind, np.array([level]), np.array([1.0])))
-        elif kind == OFF:
-            segs.append((kind, np.array([0.0]), np.array([1.0])))
-        else:
-            pieces = [p for p in range(len(result.pulses.kinds))]
-            del pieces
-            segs.append((kind, np.asarray(values, float), None))
-        segs[-1] = segs[-1] + (start, end)
-    # piece fractions of compensation segments, from the sampled breakpoints
+    """The design's segments as (kind, levels, piece fractions, duration).
+
+    Bang segments get the exact bound they sit at; a compensation segment
+    keeps its sampled pieces, described by their fractions of its duration.
+    """
+    span = max(abs(result.umax), abs(result.umin))
     bp = result.pulses.breakpoints
     out = []
-    for kind, levels, frac, start, end in segs:
-        if kind == COMPENSATION:
-            inside = bp[(bp > start) & (bp < end)]
-            edges = np.r_[start, inside, end]
+    for start, end, kind, values in result.pulses.segments():
+        if kind == BANG:
+            mean = float(np.mean(values))
+            level = result.umax if mean > 0.5 * (result.umax + result.umin) else result.umin
+            if abs(mean - level) > 1e-3 * span:
+                level = mean
+            levels, frac = np.array([level]), np.array([1.0])
+        elif kind == OFF:
+            levels, frac = np.array([0.0]), np.array([1.0])
+        else:
+            levels = np.asarray(values, float)
+            edges = np.r_[start, bp[(bp > start) & (bp < end)], end]
             frac = np.diff(edges) / (end - start)
         out.append((kind, levels, frac, end - start))
     return out
@@ -423,10 +420,13 @@ def refine(result, method="auto", *, max_iter=50, tol=1e-12, dense_points=2000):
     taken (the durations nearest the LP's).  The shooting method moves the
     pieces of a compensation segment with its ends (stretching them).  For a
     desensitized design, Newton also zeroes the sensitivity states; shooting
-    matches only the physical final state.  In shooting, a compensation
-    segment applies the force that holds the stuck body (it cancels the
-    spring force, computed from the simulated state), as the LP's
-    compensation does with its sampled model.
+    matches only the physical final state.  Shooting tries, in order, the
+    strategies of ``SHOOTING_STRATEGIES`` until one verifies: the LP's
+    compensation values stretched with their segment, or a compensation that
+    applies the force holding the stuck body (computed from the simulated
+    state) and starts where the simulated body stops; each first with the
+    final time kept at most the LP's, then with it free.  The reported
+    ``strategy`` says which one was used.
 
     Examples
     --------
