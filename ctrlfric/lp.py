@@ -233,7 +233,7 @@ class RestToRestLP:
             The solver failed (numerical trouble).
         """
         lp = self.build(tf, N, exact=exact)
-        out = solve_lp(lp, self.solver, self.tol)
+        out = solve_lp(lp, self.solver, self.tol, polish=exact)
         if out.status == "infeasible":
             what = "reach the final state" if exact else "keep the frictional velocity positive"
             raise InfeasibleError(f"the sampled LP cannot {what} at t_f = {tf:.6g} s "

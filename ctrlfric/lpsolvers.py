@@ -53,7 +53,7 @@ class LPOutcome:
     iterations: int
 
 
-def _solve_clarabel(lp, tol):
+def _solve_clarabel(lp, tol, polish=True):
     import clarabel
 
     n = lp.c.size
@@ -74,6 +74,9 @@ def _solve_clarabel(lp, tol):
     settings.tol_gap_abs = tol
     settings.tol_gap_rel = tol
     settings.max_iter = 100
+    # iterative refinement of the KKT solves costs about half the time; the search
+    # LPs do without it, the final LP keeps it for the last digits of accuracy
+    settings.iterative_refinement_enable = bool(polish)
     solver = clarabel.DefaultSolver(sp.csc_matrix((n, n)), np.asarray(lp.c, float), A, b,
                                     cones, settings)
     sol = solver.solve()
@@ -86,7 +89,7 @@ def _solve_clarabel(lp, tol):
     return LPOutcome("failed", None, np.nan, status, sol.iterations)
 
 
-def _solve_highs(lp, tol):
+def _solve_highs(lp, tol, polish=True):
     from scipy.optimize import linprog
 
     res = linprog(lp.c, A_ub=lp.A_ub if lp.A_ub.shape[0] else None,
@@ -102,7 +105,7 @@ def _solve_highs(lp, tol):
     return LPOutcome("failed", None, np.nan, res.message, int(res.nit))
 
 
-def solve_lp(lp, solver="clarabel", tol=1e-9):
+def solve_lp(lp, solver="clarabel", tol=1e-9, polish=True):
     """Solve ``lp`` with the named backend.
 
     Parameters
@@ -111,6 +114,10 @@ def solve_lp(lp, solver="clarabel", tol=1e-9):
     solver : {'clarabel', 'highs'}
     tol : float
         Absolute feasibility and optimality tolerance on the (scaled) rows.
+    polish : bool
+        Clarabel: refine the linear-system solves iteratively (about twice
+        the time; row errors drop from about 1e-9 to 1e-10 or below).  HiGHS
+        ignores it.
 
     Returns
     -------
@@ -122,7 +129,7 @@ def solve_lp(lp, solver="clarabel", tol=1e-9):
         Unknown solver name.
     """
     if solver == "clarabel":
-        return _solve_clarabel(lp, tol)
+        return _solve_clarabel(lp, tol, polish)
     if solver == "highs":
-        return _solve_highs(lp, tol)
+        return _solve_highs(lp, tol, polish)
     raise SolverError(f"unknown LP solver {solver!r}; choose one of {SOLVERS}")
