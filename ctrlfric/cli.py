@@ -73,16 +73,19 @@ def _parser():
 
 def _chain(args):
     from .chain import MassSpringChain
+    from .exceptions import CtrlfricError
 
-    springs = args.springs if args.springs is not None else []
-    if len(args.masses) > 1 and not springs:
-        raise ValueError("--springs is required for more than one mass")
-    springs = springs[0] if len(springs) == 1 else springs
-    dampers = args.dampers[0] if len(args.dampers) == 1 else args.dampers
-    if not 1 <= args.actuated <= len(args.masses):
-        raise ValueError(f"--actuated must be between 1 and {len(args.masses)}")
-    return MassSpringChain(args.masses, springs if len(args.masses) > 1 else [], dampers
-                           if len(args.masses) > 1 else [], actuated=args.actuated - 1)
+    n = len(args.masses)
+    springs = args.springs or []
+    if n > 1 and not springs:
+        raise CtrlfricError("--springs is required for more than one mass")
+    if not 1 <= args.actuated <= n:
+        raise CtrlfricError(f"--actuated must be between 1 and {n}")
+    if n == 1:  # a single body has no links
+        return MassSpringChain(args.masses, [], [], actuated=0)
+    scalar = lambda values: values[0] if len(values) == 1 else values  # noqa: E731
+    return MassSpringChain(args.masses, scalar(springs), scalar(args.dampers),
+                           actuated=args.actuated - 1)
 
 
 def _design(args, out):

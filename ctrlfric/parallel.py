@@ -20,9 +20,7 @@ class _Progress:
         if not self.enabled:
             return
         elapsed = time.perf_counter() - self.start
-        if not self.shown and elapsed < PROGRESS_DELAY and done < self.total:
-            return
-        if not self.shown and done == self.total and elapsed < PROGRESS_DELAY:
+        if not self.shown and elapsed < PROGRESS_DELAY:
             return
         self.shown = True
         width = 30

@@ -91,3 +91,17 @@ def test_map_writes_plot(tmp_path, capsys):
                         "137", "--coulomb", "111", "--umax", "500", "--points", "3",
                         "--samples", "80", "--out", str(png)], capsys)
     assert code == 0 and png.exists() and "region" in out
+
+
+def test_missing_springs_is_a_clean_error(capsys):
+    code, out, err = run(["design", "--masses", "1", "1", "--umax", "1", "--distance", "1"],
+                         capsys)
+    assert code == 2 and "--springs is required" in err and "Traceback" not in err
+
+
+def test_single_mass_design(capsys):
+    code, out, _ = run(["design", "--masses", "2", "--umax", "1", "--static", "0.3",
+                        "--coulomb", "0.2", "--distance", "0.5", "--samples", "60", "--json"],
+                       capsys)
+    data = json.loads(out)
+    assert code == 0 and data["residual_energy"] < 1e-6
