@@ -235,7 +235,8 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     else:
         lp_plant, x0_lp, xf_lp = augmented.plant, augmented.extend(x0m), augmented.extend(xfm)
         extra = dict(state_scale=augmented.state_scale, free_final=augmented.free_final,
-                     final_tolerance=augmented.final_tolerance())
+                     final_tolerance=augmented.final_tolerance(),
+                     condense=sensitivity is not None)
     lp = RestToRestLP(lp_plant, x0_lp, xf_lp, lo, hi, **extra,
                       coulomb=coulomb if friction else None,
                       static=friction.static if friction else None, time_scale=T,
@@ -245,18 +246,7 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     rtol = get("design.tf_rtol", tf_rtol)
     search = minimum_time(lp, N, T, rtol=rtol, coarse_samples=get("design.coarse_samples"),
                           max_lp_solves=get("design.max_lp_solves", max_lp_solves))
-    tf = search.tf
-    solution, lp_solves = None, search.lp_solves
-    for _ in range(4):
-        lp_solves += 1
-        try:
-            solution = lp.solve(tf, N, exact=True)
-            break
-        except InfeasibleError:
-            tf *= 1 + 10 * rtol
-    if solution is None:
-        raise InfeasibleError(f"the exact LP failed near the minimum time {search.tf:.6g} s "
-                              f"(N = {N}); try solver='highs' or another num_samples")
+    tf, solution, lp_solves = search.tf, search.solution, search.lp_solves
     velocity = solution.states[plant.velocity_index]
     if friction is not None:
         stuck, arriving = stuck_intervals(velocity, lp.velocity_floor,

@@ -19,6 +19,16 @@ variables: the constraint matrix is then banded and sparse, the velocity
 constraints become simple bounds, and an interior-point solver's work grows
 linearly with ``N``.  The two forms have the same feasible inputs.
 
+With ``condense=True``, states that the frictional velocity does not depend
+on (the sensitivity states of :func:`ctrlfric.augment_sensitivity`) are only
+constrained at ``t_f`` and are not variables: their final value is condensed
+into a few dense rows over the inputs
+(``z_N = A_d^N z_0 + sum_k A_d^(N-1-k) (B_d u_k + b)``).  The banded part
+then has the size of the physical plant, and a desensitized LP costs little
+more than the regular one.  The scaled plant copies of :mod:`ctrlfric.robust`
+stay variables: every copy repeats the rigid-body final rows, and such
+nearly parallel dense rows stall interior-point solvers.
+
 Scaling: positions are divided by the manoeuvre length ``L``, velocities by
 ``L / T`` (``T`` a time scale of the manoeuvre) and inputs by ``max|u|``, so
 that every row is of order one and an absolute solver tolerance means the same
@@ -29,6 +39,11 @@ the fraction ``alpha`` of the manoeuvre that can be completed, with an elastic
 slack ``sigma`` on the final state so that every ``t_f`` gives an answer.  Its
 value ``phi(t_f) = alpha - rho * sigma`` rises through 1 at the minimum time.
 The *exact* form fixes ``alpha = 1`` and ``sigma = 0``: the paper's LP.
+
+The reach LP also gives ``dphi/dt_f`` without another solve (envelope
+theorem): with the solution ``x`` and the row marginals ``m`` fixed,
+``dphi/dt_f = m . d(A x - b)/dt_f``, the derivative of the rows taken by a
+forward difference of the assembled matrices.
 """
 
 from dataclasses import dataclass
@@ -43,6 +58,8 @@ from .lpsolvers import LinearProgram, solve_lp
 __all__ = ["RestToRestLP", "SampledSolution"]
 
 ELASTIC_PENALTY = 1e3
+#: relative step in t_f of the forward difference of the LP rows (dphi/dt_f)
+DERIVATIVE_STEP = 1e-7
 
 
 @dataclass
@@ -60,6 +77,8 @@ class SampledSolution:
         LP-predicted states at the sample times.
     solver_status : str
     iterations : int
+    dphi_dtf : float or None
+        Derivative of ``phi`` in ``t_f`` (reach form, when asked for).
     """
 
     tf: float
@@ -69,6 +88,7 @@ class SampledSolution:
     states: np.ndarray
     solver_status: str
     iterations: int
+    dphi_dtf: float | None = None
 
 
 class RestToRestLP:
@@ -104,12 +124,16 @@ class RestToRestLP:
         ``state_scale(L, L / T)`` returns the scale of every state; default:
         ``L`` for positions and ``L / T`` for velocities of a mechanical
         plant, ``L`` for every state otherwise.
+    condense : bool, optional
+        Condense the states that the frictional velocity does not depend on
+        into final rows (see the module notes).  For models whose final
+        conditions are independent, such as sensitivity models.
     """
 
     def __init__(self, plant, initial_state, final_state, umin, umax, *, coulomb=None,
                  static=None, time_scale, velocity_epsilon, breakaway_margin,
                  solver="clarabel", tol=1e-9, state_scale=None, free_final=(),
-                 final_tolerance=None):
+                 final_tolerance=None, condense=False):
         self.plant = plant
         self.x0 = np.asarray(initial_state, float)
         self.xf = np.asarray(final_state, float)
@@ -141,6 +165,10 @@ class RestToRestLP:
                 raise InfeasibleError(
                     f"the first input must exceed {self.breakaway:g} to break the "
                     f"frictional body away (Eq. 11), above umax = {self.umax:g}; raise umax")
+        if condense:
+            self.tracked, self.condensed = tracked_states(plant.A, plant.velocity_index)
+        else:
+            self.tracked, self.condensed = np.arange(nx), np.arange(0)
         self._continuous = ct.ss(plant.A, plant.B[:, None], np.eye(nx), np.zeros((nx, 1)))
         self._pattern = {}
 
@@ -154,75 +182,131 @@ class RestToRestLP:
         """Row/column indices of the dynamics equality block (cached per N)."""
         if N in self._pattern:
             return self._pattern[N]
-        nx = self.plant.nstates
-        nz = nx * N
+        nv = self.tracked.size
+        nz = nv * N
         ident = np.arange(nz)
         blk = np.arange(1, N)  # row blocks with a previous-state term
-        ii, jj = np.meshgrid(np.arange(nx), np.arange(nx), indexing="ij")
-        a_rows = (blk[:, None, None] * nx + ii[None]).ravel()
-        a_cols = ((blk[:, None, None] - 1) * nx + jj[None]).ravel()
+        ii, jj = np.meshgrid(np.arange(nv), np.arange(nv), indexing="ij")
+        a_rows = (blk[:, None, None] * nv + ii[None]).ravel()
+        a_cols = ((blk[:, None, None] - 1) * nv + jj[None]).ravel()
         b_rows = np.arange(nz)
-        b_cols = nz + np.repeat(np.arange(N), nx)
+        b_cols = nz + np.repeat(np.arange(N), nv)
         rows = np.concatenate([ident, a_rows, b_rows])
         cols = np.concatenate([ident, a_cols, b_cols])
         self._pattern[N] = (rows, cols)
         return rows, cols
 
-    def build(self, tf, N, exact=False):
-        """Assemble the scaled LP at final time ``tf`` with ``N`` samples."""
-        plant = self.plant
-        nx = plant.nstates
-        nz = nx * N
-        nvar = nz + N + 2  # states x_2..x_{N+1}, inputs, alpha, sigma
+    def _scaled_model(self, tf, N):
+        """Scaled ZOH model ``z_{k+1} = As z_k + Bs u_k + bias`` of every state."""
         Ad, Bd = self.discretize(tf / N)
         D = self.state_scale
         As = (Ad * D[None, :]) / D[:, None]
         Bs = Bd * self.input_scale / D
         bias = -Bd * (self.coulomb or 0.0) / D
+        return As, Bs, bias
+
+    def _final_rows(self, As, Bs, bias, z0, zf, N, nvar):
+        """Final values of the fixed states as ``F @ vars + h`` (scaled).
+
+        Tracked states are the last block of state variables; condensed ones
+        are ``E (As^N z0 + sum_k As^(N-1-k) (Bs u_k + bias))``.  Condensed
+        conditions implied by the others are dropped (see
+        :func:`implied_rows`).  Returns ``F``, ``h`` and the positions in
+        ``fixed_final`` of the rows kept.
+        """
+        fixed = self.fixed_final
+        nv = self.tracked.size
+        nz = nv * N
+        in_tracked = np.isin(fixed, self.tracked)
+        used = np.arange(fixed.size)
+        h = np.zeros(fixed.size)
+        G = None
+        if not in_tracked.all():
+            G, h = condensed_final_response(As, Bs, bias, z0, N, fixed)
+            offsets = np.column_stack([h - z0[fixed], (zf - z0)[fixed]])
+            implied = implied_rows(G, offsets, candidates=~in_tracked & (self.final_box == 0))
+            used = np.flatnonzero(~implied)
+        ft = np.flatnonzero(in_tracked[used])
+        position = np.searchsorted(self.tracked, fixed[used][ft])
+        F = sp.csr_matrix((np.ones(ft.size), (ft, nz - nv + position)),
+                          shape=(used.size, nvar))
+        fc = np.flatnonzero(~in_tracked[used])
+        if fc.size:
+            rows = np.repeat(fc, N)
+            cols = np.tile(nz + np.arange(N), fc.size)
+            F = F + sp.csr_matrix((G[used][fc].ravel(), (rows, cols)), shape=(used.size, nvar))
+        hu = h[used].copy()
+        hu[ft] = 0.0
+        return F, hu, used
+
+    def build(self, tf, N, exact=False):
+        """Assemble the scaled LP at final time ``tf`` with ``N`` samples."""
+        plant = self.plant
+        V = self.tracked
+        nv = V.size
+        nz = nv * N
+        nvar = nz + N + 2  # tracked states x_2..x_{N+1}, inputs, alpha, sigma
+        As, Bs, bias = self._scaled_model(tf, N)
+        D = self.state_scale
         z0 = self.x0 / D
         zf = self.xf / D
+        Avv = As[np.ix_(V, V)]
         rows, cols = self._dynamics_pattern(N)
-        data = np.concatenate([np.ones(nz), np.tile(-As.ravel(), N - 1), np.tile(-Bs, N)])
+        data = np.concatenate([np.ones(nz), np.tile(-Avv.ravel(), N - 1), np.tile(-Bs[V], N)])
         A_dyn = sp.csr_matrix((data, (rows, cols)), shape=(nz, nvar))
-        b_dyn = np.tile(bias, N)
-        b_dyn[:nx] += As @ z0
-        # elastic final-state rows: |z_{N+1} - z0 - alpha (zf - z0)| <= sigma
-        fixed = self.fixed_final
-        delta = (zf - z0)[fixed]
-        nf = fixed.size
-        fr = np.arange(nf)
-        last = nz - nx + fixed
-        A_fin = sp.csr_matrix(
-            (np.concatenate([np.ones(nf), -delta, -np.ones(nf)]),
-             (np.concatenate([fr, fr, fr]),
-              np.concatenate([last, np.full(nf, nz + N), np.full(nf, nz + N + 1)]))),
-            shape=(nf, nvar))
-        sig = sp.csr_matrix((-np.ones(nf), (fr, np.full(nf, nz + N + 1))), shape=(nf, nvar))
-        A_ub = sp.vstack([A_fin, -A_fin + 2 * sig], format="csr")
-        box = self.final_box
-        b_ub = np.concatenate([z0[fixed] + box, -z0[fixed] + box])
+        b_dyn = np.tile(bias[V], N)
+        b_dyn[:nv] += As[V] @ z0
+        F, h, used = self._final_rows(As, Bs, bias, z0, zf, N, nvar)
+        fixed = self.fixed_final[used]
+        box = self.final_box[used]
+        in_tracked = np.isin(fixed, V)
         lb = np.full(nvar, -np.inf)
         ub = np.full(nvar, np.inf)
         lb[nz:nz + N] = self.umin / self.input_scale
         ub[nz:nz + N] = self.umax / self.input_scale
         if self.frictional:
-            vel = plant.velocity_index
-            lb[np.arange(N - 1) * nx + vel] = self.velocity_floor / D[vel]
+            vel = np.searchsorted(V, plant.velocity_index)
+            lb[np.arange(N - 1) * nv + vel] = self.velocity_floor / D[plant.velocity_index]
             if self.breakaway is not None:
                 lb[nz] = max(lb[nz], self.breakaway / self.input_scale)
         lb[nz + N + 1] = 0.0
         c = np.zeros(nvar)
         if exact:
-            lb[last], ub[last] = zf[fixed] - box, zf[fixed] + box
+            # alpha = 1, sigma = 0; tracked final states are bounds, condensed ones rows
             lb[nz + N] = ub[nz + N] = 1.0
             ub[nz + N + 1] = 0.0
-        else:
-            c[nz + N] = -1.0
-            c[nz + N + 1] = ELASTIC_PENALTY
+            last = nz - nv + np.searchsorted(V, fixed[in_tracked])
+            lb[last] = zf[fixed[in_tracked]] - box[in_tracked]
+            ub[last] = zf[fixed[in_tracked]] + box[in_tracked]
+            cond = ~in_tracked
+            equal = cond & (box == 0)
+            inside = cond & (box > 0)
+            A_eq = sp.vstack([A_dyn, F[equal]], format="csr")
+            b_eq = np.concatenate([b_dyn, zf[fixed[equal]] - h[equal]])
+            target = zf[fixed[inside]] - h[inside]
+            A_ub = sp.vstack([F[inside], -F[inside]], format="csr")
+            b_ub = np.concatenate([target + box[inside], -target + box[inside]])
+            return LinearProgram(c=c, A_eq=A_eq, b_eq=b_eq, A_ub=A_ub, b_ub=b_ub, lb=lb, ub=ub)
+        # elastic final-state rows: |final - z0 - alpha (zf - z0)| <= sigma + box
+        delta = (zf - z0)[fixed]
+        nf = fixed.size
+        fr = np.arange(nf)
+        reach = sp.csr_matrix((np.concatenate([-delta, -np.ones(nf)]),
+                               (np.concatenate([fr, fr]),
+                                np.concatenate([np.full(nf, nz + N), np.full(nf, nz + N + 1)]))),
+                              shape=(nf, nvar))
+        sig = sp.csr_matrix((-np.ones(nf), (fr, np.full(nf, nz + N + 1))), shape=(nf, nvar))
+        A_fin = F + reach
+        A_ub = sp.vstack([A_fin, -A_fin + 2 * sig], format="csr")
+        b_ub = np.concatenate([z0[fixed] - h + box, -z0[fixed] + h + box])
+        c[nz + N] = -1.0
+        c[nz + N + 1] = ELASTIC_PENALTY
         return LinearProgram(c=c, A_eq=A_dyn, b_eq=b_dyn, A_ub=A_ub, b_ub=b_ub, lb=lb, ub=ub)
 
-    def solve(self, tf, N, exact=False):
+    def solve(self, tf, N, exact=False, derivative=False):
         """Solve the LP at ``tf``; return a :class:`SampledSolution`.
+
+        ``derivative=True`` (reach form) also fills ``dphi_dtf``.
 
         Raises
         ------
@@ -241,12 +325,187 @@ class RestToRestLP:
         if out.status != "optimal":
             raise SolverError(f"the LP solver {self.solver!r} failed at t_f = {tf:.6g} s, "
                               f"N = {N}: {out.message}; try solver='highs' or more samples")
-        nx = self.plant.nstates
-        nz = nx * N
-        z = out.x[:nz].reshape(N, nx).T
-        states = np.column_stack([self.x0, z * self.state_scale[:, None]])
-        inputs = out.x[nz:nz + N] * self.input_scale
+        nv = self.tracked.size
+        nz = nv * N
+        u = out.x[nz:nz + N]
+        z = np.empty((self.plant.nstates, N + 1))
+        z[:, 0] = self.x0 / self.state_scale
+        z[self.tracked, 1:] = out.x[:nz].reshape(N, nv).T
+        if self.condensed.size:
+            As, Bs, bias = self._scaled_model(tf, N)
+            z[self.condensed] = propagate(As, Bs, bias, z[:, 0], u)[self.condensed]
+        states = z * self.state_scale[:, None]
+        states[:, 0] = self.x0
+        inputs = u * self.input_scale
         phi = 1.0 if exact else float(out.x[nz + N] - ELASTIC_PENALTY * out.x[nz + N + 1])
+        slope = None
+        if derivative and not exact and out.marginals_eq is not None:
+            slope = self._value_derivative(lp, out, tf, N)
         return SampledSolution(tf=float(tf), num_samples=N, phi=phi, inputs=inputs,
                                states=states, solver_status=out.message,
-                               iterations=out.iterations)
+                               iterations=out.iterations, dphi_dtf=slope)
+
+    def _value_derivative(self, lp, out, tf, N):
+        """``dphi/dt_f`` of the reach LP from its marginals (envelope theorem).
+
+        ``phi = -c x*``; moving ``t_f`` changes the rows ``A x - b`` only, so
+        ``dphi/dt_f = m_eq . dr_eq/dt_f + m_ub . dr_ub/dt_f`` at fixed ``x*``.
+        """
+        step = DERIVATIVE_STEP * tf
+        moved = self.build(tf + step, N)
+        x = out.x
+        d_eq = ((moved.A_eq @ x - moved.b_eq) - (lp.A_eq @ x - lp.b_eq)) / step
+        d_ub = ((moved.A_ub @ x - moved.b_ub) - (lp.A_ub @ x - lp.b_ub)) / step
+        return float(out.marginals_eq @ d_eq + out.marginals_ub @ d_ub)
+
+
+def tracked_states(A, velocity_index):
+    """Split the states into those the velocity depends on and the others.
+
+    Parameters
+    ----------
+    A : ndarray
+        Continuous state matrix.
+    velocity_index : int
+        State whose trajectory is constrained (the frictional velocity).
+
+    Returns
+    -------
+    tracked, condensed : ndarray of int
+        ``tracked``: the velocity state and every state that drives it,
+        directly or through others (the closure of ``A``'s nonzero pattern);
+        ``condensed``: the rest, which no tracked state depends on.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> A = np.array([[0, 1, 0], [-1, 0, 0], [1, 0, -1]])
+    >>> tracked_states(A, 1)
+    (array([0, 1]), array([2]))
+    """
+    drives = np.asarray(A) != 0
+    tracked = np.zeros(drives.shape[0], dtype=bool)
+    tracked[velocity_index] = True
+    while True:
+        grown = tracked | drives[tracked].any(axis=0)
+        if (grown == tracked).all():
+            break
+        tracked = grown
+    return np.flatnonzero(tracked), np.flatnonzero(~tracked)
+
+
+def implied_rows(G, offsets, candidates, rtol=1e-8):
+    """Final conditions that the others imply (dependent and consistent rows).
+
+    The final conditions are ``G[i] @ u + offsets[i, 0] = alpha offsets[i, 1]``
+    for every ``alpha``.  A candidate row is implied when it is a combination
+    of the rows kept before it, constants included (to ``rtol`` of the
+    largest row).  For example the centre-of-mass velocity sensitivity to a
+    mass vanishes with the final momentum, and the rigid-body sensitivity to
+    a spring is identically zero (the redundancy of Eqs. 19-20).  Dependent
+    rows with inconsistent constants are kept: the LP then reports the
+    target unreachable.
+
+    Parameters
+    ----------
+    G : ndarray, shape (m, N)
+        Rows of the final conditions over the inputs.
+    offsets : ndarray, shape (m, 2)
+        Their constant and ``alpha`` coefficients.
+    candidates : ndarray of bool, shape (m,)
+        Rows that may be dropped (the others are always kept).
+    rtol : float
+        Relative tolerance of the dependence test.
+
+    Returns
+    -------
+    ndarray of bool
+        True for the rows to drop.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> G = np.array([[1.0, 0.0], [0.0, 1.0], [2.0, 2.0]])
+    >>> implied_rows(G, np.zeros((3, 2)), np.array([False, False, True]))
+    array([False, False,  True])
+    """
+    M = np.hstack([G, offsets])
+    scale = max(np.abs(M).max(), np.finfo(float).tiny)
+    drop = np.zeros(G.shape[0], dtype=bool)
+    order = np.r_[np.flatnonzero(~candidates), np.flatnonzero(candidates)]
+    for pos, i in enumerate(order):
+        if not candidates[i]:
+            continue
+        kept = [j for j in order[:pos] if not drop[j]]
+        if kept:
+            basis = M[kept].T
+            w = np.linalg.lstsq(basis, M[i], rcond=None)[0]
+            residual = M[i] - basis @ w
+        else:
+            residual = M[i]
+        drop[i] = np.abs(residual).max() <= rtol * scale
+    return drop
+
+
+def condensed_final_response(Ad, Bd, bias, z0, N, rows):
+    """Final value of selected states as a linear function of the inputs.
+
+    For ``z_{k+1} = Ad z_k + Bd u_k + bias`` from ``z0``, the states ``rows``
+    at step ``N`` are ``G @ u + h`` with ``G[:, k] = E Ad^(N-1-k) Bd`` and
+    ``h = E (Ad^N z0 + sum_k Ad^(N-1-k) bias)``, ``E`` the row selection.
+
+    Parameters
+    ----------
+    Ad, Bd, bias, z0 : ndarray
+        Discrete model (``Bd`` and ``bias`` of shape ``(n,)``) and initial state.
+    N : int
+        Number of steps.
+    rows : ndarray of int
+        Selected states.
+
+    Returns
+    -------
+    G : ndarray, shape (len(rows), N)
+    h : ndarray, shape (len(rows),)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> G, h = condensed_final_response(np.eye(1), np.ones(1), np.zeros(1), np.zeros(1), 3, [0])
+    >>> G, h
+    (array([[1., 1., 1.]]), array([0.]))
+    """
+    n = Ad.shape[0]
+    # E Ad^j for j = q B + i from powers Ad^i (i < B) and E Ad^(q B): about 2 sqrt(N)
+    # small matrix products instead of N
+    B = max(1, min(N, int(np.sqrt(N))))
+    powers = np.empty((B, n, n))
+    powers[0] = np.eye(n)
+    for i in range(1, B):
+        powers[i] = powers[i - 1] @ Ad
+    step = powers[-1] @ Ad
+    blocks = np.empty((N // B + 1, len(rows), n))
+    blocks[0] = np.eye(n)[np.asarray(rows)]
+    for q in range(1, blocks.shape[0]):
+        blocks[q] = blocks[q - 1] @ step
+    ends = np.einsum("qrn,in->qir", blocks, powers @ Bd).reshape(-1, len(rows))[:N]
+    drift = np.einsum("qrn,in->qir", blocks, powers @ bias).reshape(-1, len(rows))[:N]
+    G = ends[::-1].T  # column k holds E Ad^(N-1-k) Bd
+    final = blocks[N // B] @ powers[N % B] @ z0
+    return np.ascontiguousarray(G), drift.sum(axis=0) + final
+
+
+def propagate(Ad, Bd, bias, z0, u):
+    """States ``z_0..z_N`` of ``z_{k+1} = Ad z_k + Bd u_k + bias``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> propagate(np.eye(1), np.ones(1), np.zeros(1), np.zeros(1), [1.0, 2.0])
+    array([[0., 1., 3.]])
+    """
+    z = np.empty((Ad.shape[0], len(u) + 1))
+    z[:, 0] = z0
+    for k, uk in enumerate(u):
+        z[:, k + 1] = Ad @ z[:, k] + Bd * uk + bias
+    return z

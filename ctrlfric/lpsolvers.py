@@ -44,13 +44,19 @@ class LinearProgram:
 
 @dataclass
 class LPOutcome:
-    """What a backend reports: ``status`` is 'optimal', 'infeasible' or 'failed'."""
+    """What a backend reports: ``status`` is 'optimal', 'infeasible' or 'failed'.
+
+    ``marginals_eq`` and ``marginals_ub`` (optimal outcomes only) are the
+    sensitivities of the optimal objective to ``b_eq`` and ``b_ub``.
+    """
 
     status: str
     x: np.ndarray | None
     objective: float
     message: str
     iterations: int
+    marginals_eq: np.ndarray | None = None
+    marginals_ub: np.ndarray | None = None
 
 
 def _solve_clarabel(lp, tol, polish=True):
@@ -82,8 +88,11 @@ def _solve_clarabel(lp, tol, polish=True):
     sol = solver.solve()
     status = str(sol.status)
     if status in ("Solved", "AlmostSolved"):
+        # Clarabel's form is A x + s = b with dual z: d(objective)/db = -z
+        z = np.asarray(sol.z)
         return LPOutcome("optimal", np.asarray(sol.x), float(sol.obj_val), status,
-                         sol.iterations)
+                         sol.iterations, marginals_eq=-z[:lp.A_eq.shape[0]],
+                         marginals_ub=-z[nzero:nzero + lp.A_ub.shape[0]])
     if "Infeasible" in status:
         return LPOutcome("infeasible", None, np.inf, status, sol.iterations)
     return LPOutcome("failed", None, np.nan, status, sol.iterations)
@@ -99,7 +108,9 @@ def _solve_highs(lp, tol, polish=True):
                   options={"primal_feasibility_tolerance": tol,
                            "dual_feasibility_tolerance": tol})
     if res.status == 0:
-        return LPOutcome("optimal", res.x, float(res.fun), res.message, int(res.nit))
+        m_ub = res.ineqlin.marginals if lp.A_ub.shape[0] else np.zeros(0)
+        return LPOutcome("optimal", res.x, float(res.fun), res.message, int(res.nit),
+                         marginals_eq=res.eqlin.marginals, marginals_ub=m_ub)
     if res.status == 2:
         return LPOutcome("infeasible", None, np.inf, res.message, int(res.nit))
     return LPOutcome("failed", None, np.nan, res.message, int(res.nit))

@@ -1,31 +1,53 @@
 """Search of the minimum final time for a fixed sample count.
 
 The reach value ``phi(t_f)`` of :class:`ctrlfric.lp.RestToRestLP` rises
-through 1 at the minimum final time.  The search
+through 1 at the minimum final time, and every reach LP also returns its
+derivative ``dphi/dt_f`` (from the LP's marginals, no extra solve).  The
+search runs safeguarded Newton steps on
 
-1. brackets the root on a coarse grid (few samples, cheap LPs) starting from
-   the rigid-body estimate, stepping as if ``phi`` grew like ``t_f^2`` (at
-   most doubling or halving);
-2. brackets it again with the requested ``N``, by secant steps from the coarse
-   root that use the coarse grid's slope and aim just past the root;
-3. narrows the bracket by regula falsi with the Anderson-Bjorck correction and
-   a guard step, on ``sign(phi) sqrt|phi| - 1`` (nearly linear in ``t_f``), until ``(hi - lo) <= rtol * hi``, where ``phi(lo) < 1 + margin``
-   and ``phi(hi) >= 1 + margin`` were both computed, not extrapolated.
+    g(t_f) = sign(phi) sqrt|phi| - sqrt(1 + margin),
 
-The design is then taken at ``hi``: the reported ``t_f`` exceeds the sampled
-minimum by at most ``rtol * t_f``.
+which is nearly linear in ``t_f`` (a rigid body covers a ``t_f^2`` fraction
+of a move), on a ladder of sample counts:
+
+1. a coarse grid (``coarse_samples``, cheap LPs) from the rigid-body
+   estimate, to a relative step of 1e-3;
+2. for large ``N`` an intermediate grid of about ``sqrt(coarse_samples N)``
+   samples, to a relative step of 1e-5;
+3. the requested ``N``: Newton estimates of the root, each aimed
+   ``0.3 rtol t_f`` below it, until a reach LP ``lo`` with ``phi < 1`` (so
+   the exact LP is infeasible there) lies within ``0.45 rtol t_f`` of the
+   estimate.  The exact LP is then solved at ``hi``, ``0.5 rtol t_f`` above
+   the estimate: its solution is the design, and ``hi - lo <= rtol hi``.
+
+Steps stay inside the bracket once there is one (regula falsi when Newton
+leaves it, bisection when it stalls) and at most halve or double ``t_f``
+otherwise.  The reported ``t_f`` exceeds the sampled minimum by at most
+``rtol * t_f``.  Should the exact LP reject ``hi`` (numerically marginal),
+it is tried again up to three times, each ``rtol t_f`` higher; ``lower``
+then shows the wider bracket.
 """
 
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from .exceptions import InfeasibleError
+from .exceptions import InfeasibleError, SolverError
 
 __all__ = ["MinimumTimeSearch", "minimum_time"]
 
-#: reach margin: phi(hi) >= 1 + margin leaves room for the exact LP at hi
-REACH_MARGIN = 1e-7
+#: the last reach LP aims this many ``rtol t_f`` below the root estimate
+AIM_BELOW = 0.3
+#: the exact LP is solved this many ``rtol t_f`` above the root estimate ...
+HI_OFFSET = 0.5
+#: ... once a reach LP below the root is within this many ``rtol t_f`` of it
+HI_WINDOW = 0.45
+#: exact-LP attempts moved up by ``rtol t_f`` when the solver rejects one
+MAX_EXACT_RETRIES = 3
+#: relative Newton step at which the coarse and intermediate grids stop
+LEVEL_STEP_TOL = (1e-3, 1e-5)
+#: smallest N that uses an intermediate grid
+INTERMEDIATE_FROM = 1000
 
 
 @dataclass
@@ -35,13 +57,14 @@ class MinimumTimeSearch:
     Attributes
     ----------
     tf : float
-        Smallest final time found feasible (the bracket's upper end).
+        Final time of the design (the bracket's upper end, where the exact
+        LP was solved).
     lower : float
-        Largest final time found infeasible.
+        Largest final time found infeasible (a reach LP with ``phi < 1``).
     solution : SampledSolution
-        Reach LP solution at ``tf``.
+        Exact LP solution at ``tf``.
     lp_solves : int
-        Number of LPs solved, coarse and fine.
+        Number of LPs solved, on every grid.
     history : list of (N, tf, phi)
     """
 
@@ -52,7 +75,17 @@ class MinimumTimeSearch:
     history: list = field(default_factory=list)
 
 
+@dataclass
+class _Point:
+    tf: float
+    g: float
+    slope: float | None
+    solution: object
+
+
 class _Counter:
+    """Evaluate ``g`` and ``dg/dt_f`` by a reach LP, within a budget of solves."""
+
     def __init__(self, lp, budget):
         self.lp, self.budget, self.count, self.history = lp, budget, 0, []
 
@@ -62,98 +95,153 @@ class _Counter:
                                   f"{self.budget} LPs without converging; raise "
                                   "max_lp_solves or loosen tf_rtol")
         self.count += 1
-        sol = self.lp.solve(tf, N)
+        sol = self.lp.solve(tf, N, derivative=True)
         self.history.append((N, tf, sol.phi))
-        # phi grows about like t_f^2 (a rigid body covers a t_f^2 / 4 fraction), so its
-        # signed square root is nearly linear in t_f: regula falsi converges faster
-        return np.sign(sol.phi) * np.sqrt(abs(sol.phi)) - np.sqrt(1.0 + REACH_MARGIN), sol
+        root = np.sqrt(abs(sol.phi))
+        g = np.sign(sol.phi) * root - 1.0
+        slope = None
+        if sol.dphi_dtf is not None and sol.phi > 0:
+            slope = sol.dphi_dtf / (2 * root)
+        return _Point(tf, float(g), slope, sol)
+
+    def exact(self, tf, N):
+        """The exact LP's solution at ``tf``, or the error that rejected it."""
+        if self.count >= self.budget:
+            raise InfeasibleError(f"the minimum-time search used its budget of "
+                                  f"{self.budget} LPs; raise max_lp_solves")
+        self.count += 1
+        try:
+            sol = self.lp.solve(tf, N, exact=True)
+        except (InfeasibleError, SolverError) as err:  # marginal so close to the minimum
+            self.history.append((N, tf, None))
+            return err
+        self.history.append((N, tf, sol.phi))
+        return sol
 
 
-def _bracket(g, N, guess, tf_max):
-    """Find lo < hi with g(lo) < 0 <= g(hi) by doubling or halving from guess."""
-    tf = guess
-    val, sol = g(tf, N)
-    if val >= 0:
-        hi, ghi, shi = tf, val, sol
-        for _ in range(60):
-            tf = hi * _growth(shi.phi, down=True)
-            val, sol = g(tf, N)
-            if val < 0:
-                return tf, val, hi, ghi, shi
-            hi, ghi, shi = tf, val, sol
-        raise InfeasibleError("the manoeuvre appears feasible at any final time; "
-                              "check that initial_state and final_state differ")
-    lo, glo, slo = tf, val, sol
-    while True:
-        tf = lo * _growth(slo.phi, down=False)
-        if tf > tf_max:
+class _Bracket:
+    """Tightest computed points on either side of the root."""
+
+    def __init__(self):
+        self.lo = self.hi = None
+
+    def add(self, p):
+        if p.g >= 0:
+            if self.hi is None or p.tf < self.hi.tf:
+                self.hi = p
+        elif self.lo is None or p.tf > self.lo.tf:
+            self.lo = p
+
+    @property
+    def closed(self):
+        return self.lo is not None and self.hi is not None
+
+    def width(self):
+        return (self.hi.tf - self.lo.tf) / self.hi.tf
+
+
+def _newton_estimate(p, bracket, previous):
+    """Root estimate from ``p``: Newton, else a secant, else a t_f^2 growth step."""
+    slope = p.slope
+    if (slope is None or slope <= 0) and previous is not None and previous.tf != p.tf:
+        slope = (p.g - previous.g) / (p.tf - previous.tf)
+    phi = p.solution.phi
+    if slope is not None and slope > 0 and phi > 0:
+        est = p.tf - p.g / slope
+    else:  # phi ~ t_f^2 (a rigid body): step to where that model gives phi = 1
+        est = p.tf / np.sqrt(phi) if phi > 0 else 2.0 * p.tf
+    est = float(np.clip(est, 0.5 * p.tf, 2.0 * p.tf))
+    if bracket.closed and not bracket.lo.tf < est < bracket.hi.tf:
+        lo, hi = bracket.lo, bracket.hi
+        est = lo.tf - lo.g * (hi.tf - lo.tf) / (hi.g - lo.g)  # regula falsi
+    return est
+
+
+def _inside(est, bracket, guard):
+    """Keep ``est`` at least ``guard`` inside a closed bracket."""
+    if not bracket.closed:
+        return est
+    lo, hi = bracket.lo.tf, bracket.hi.tf
+    if hi - lo <= 2 * guard:
+        return 0.5 * (lo + hi)
+    return float(min(max(est, lo + guard), hi - guard))
+
+
+def _estimate_root(g, N, start, step_tol, tf_max):
+    """Newton on the grid ``N`` from ``start`` until the step is below ``step_tol``.
+
+    Returns the root estimate (not certified: the next grid refines it).
+    """
+    bracket, previous, x = _Bracket(), None, start
+    for _ in range(60):
+        p = g(x, N)
+        bracket.add(p)
+        est = _inside(_newton_estimate(p, bracket, previous), bracket, 0.0)
+        if abs(est - x) <= step_tol * x or (bracket.closed and bracket.width() <= step_tol):
+            return est
+        if est > tf_max:
             raise InfeasibleError(
                 f"the target cannot be reached with t_f up to {tf_max:.4g} s "
-                f"(searched from {guess:.4g} s, N = {N}); check the input bounds, "
+                f"(searched from {start:.4g} s, N = {N}); check the input bounds, "
                 "the friction and the final state")
-        val, sol = g(tf, N)
-        if val >= 0:
-            return lo, glo, tf, val, sol
-        lo, glo, slo = tf, val, sol
+        previous, x = p, est
+    raise InfeasibleError(f"the minimum-time search did not settle on the {N}-sample "
+                          f"grid near {x:.6g} s")
 
 
-def _growth(phi, down):
-    """Step factor towards phi = 1, assuming phi ~ t_f^2, with 10 % overshoot."""
-    if down:
-        return float(np.clip(0.9 / np.sqrt(phi), 0.5, 0.95)) if phi > 0 else 0.5
-    return float(np.clip(1.1 / np.sqrt(phi), 1.05, 2.0)) if phi > 0 else 2.0
+def _certified_root(g, N, start, rtol, tf_max):
+    """Bracket the root on the grid ``N``: ``lo`` a reach LP with ``phi < 1``,
+    ``hi`` an exact LP solution, ``hi - lo <= rtol hi``.
 
-
-def _bracket_near(g, N, start, slope, tf_max):
-    """Bracket the root near ``start`` by secant steps that aim just past it.
-
-    ``slope`` (of the coarse grid's phi) gives the first step; each step
-    overshoots the predicted root by a tenth of the step so that the sign
-    changes within one or two LPs.  Steps are clipped to a factor of 2.
+    Returns ``(lo, hi, exact_solution)``.
     """
-    x, gx, sx = start, *g(start, N)
-    for _ in range(40):
-        step = -gx / slope if slope > 0 else -0.05 * x
-        step *= 1.1
-        step = float(np.clip(step, -0.5 * x, x))
-        if abs(step) < 1e-9 * x:
-            step = 1e-9 * x * (1 if gx < 0 else -1)
-        y = x + step
-        if y > tf_max:
+    bracket, previous, x = _Bracket(), None, start
+    shrink = []
+    for _ in range(100):
+        p = g(x, N)
+        bracket.add(p)
+        est = _newton_estimate(p, bracket, previous)
+        lo = bracket.lo
+        if lo is not None and est - lo.tf <= HI_WINDOW * rtol * est:
+            # the root is pinned just above lo: the exact LP at hi gives the design
+            hi = min(est * (1 + HI_OFFSET * rtol), lo.tf / (1 - 0.95 * rtol))
+            for attempt in range(MAX_EXACT_RETRIES + 1):
+                solution = g.exact(hi * (1 + rtol) ** attempt, N)
+                if not isinstance(solution, Exception):
+                    return lo.tf, solution.tf, solution
+            raise type(solution)(f"the exact LP failed just above the minimum time "
+                                 f"{hi:.6g} s (N = {N}): {solution}")
+        if bracket.closed:
+            shrink.append(bracket.width())
+        est *= 1.0 - AIM_BELOW * rtol  # aim just below the root: a close lo point
+        if len(shrink) >= 3 and shrink[-1] > 0.5 * shrink[-3]:  # Newton stalls: bisect
+            est = 0.5 * (bracket.lo.tf + bracket.hi.tf)
+            shrink.clear()
+        est = _inside(est, bracket, 0.1 * rtol * x)
+        if est > tf_max:
             raise InfeasibleError(f"the target cannot be reached with t_f up to "
                                   f"{tf_max:.4g} s (N = {N})")
-        gy, sy = g(y, N)
-        if (gy >= 0) != (gx >= 0):
-            if gy >= 0:
-                return x, gx, y, gy, sy
-            return y, gy, x, gx, sx
-        if gy != gx:
-            slope = (gy - gx) / (y - x) if (gy - gx) / (y - x) > 0 else slope
-        x, gx, sx = y, gy, sy
-    raise InfeasibleError(f"could not bracket the minimum time near {start:.6g} s (N = {N})")
+        if not bracket.closed and est < 1e-9 * tf_max:
+            raise InfeasibleError("the manoeuvre appears feasible at any final time; "
+                                  "check that initial_state and final_state differ")
+        previous, x = p, est
+    raise InfeasibleError(f"could not bracket the minimum time near {x:.6g} s (N = {N})")
 
 
-def _narrow(g, N, lo, glo, hi, ghi, shi, rtol):
-    """Anderson-Bjorck regula falsi on [lo, hi] until hi - lo <= rtol * hi."""
-    side = 0
-    while hi - lo > rtol * hi:
-        guard = 0.4 * rtol * hi
-        x = hi - ghi * (hi - lo) / (ghi - glo)
-        x = float(min(max(x, lo + guard), hi - guard))
-        val, sol = g(x, N)
-        if val >= 0:
-            m = 1 - val / ghi
-            hi, ghi, shi = x, val, sol
-            if side == 1:
-                glo *= m if m > 0 else 0.5
-            side = 1
-        else:
-            m = 1 - val / glo
-            lo, glo = x, val
-            if side == -1:
-                ghi *= m if m > 0 else 0.5
-            side = -1
-    return lo, glo, hi, ghi, shi
+def sample_ladder(num_samples, coarse_samples):
+    """Grids of the search: coarse, intermediate (large N) and the requested N.
+
+    Examples
+    --------
+    >>> sample_ladder(400, 48), sample_ladder(3200, 48), sample_ladder(60, 48)
+    ([48, 400], [48, 392, 3200], [60])
+    """
+    ladder = [num_samples]
+    if num_samples > 1.5 * coarse_samples:
+        ladder.insert(0, coarse_samples)
+        if num_samples >= INTERMEDIATE_FROM:
+            ladder.insert(1, int(round(np.sqrt(coarse_samples * num_samples))))
+    return ladder
 
 
 def minimum_time(lp, num_samples, guess, *, rtol=1e-7, coarse_samples=48,
@@ -185,16 +273,24 @@ def minimum_time(lp, num_samples, guess, *, rtol=1e-7, coarse_samples=48,
     ------
     InfeasibleError
         No final time up to ``tf_max_factor * guess`` reaches the target.
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> from ctrlfric.lp import RestToRestLP
+    >>> plant = cf.plant.frictional_plant(cf.mass_spring_chain([1, 1], 1.0))
+    >>> lp = RestToRestLP(plant, [0, 0, 0, 0], [1, 1, 0, 0], -1, 1, time_scale=2.0,
+    ...                   velocity_epsilon=1e-6, breakaway_margin=1e-6)
+    >>> search = minimum_time(lp, 200, 2.0)
+    >>> round(search.tf, 3), search.lower < search.tf
+    (4.218, True)
     """
     g = _Counter(lp, max_lp_solves)
     tf_max = tf_max_factor * guess
-    if num_samples > 1.5 * coarse_samples:
-        lo, glo, hi, ghi, shi = _bracket(g, coarse_samples, guess, tf_max)
-        lo, glo, hi, ghi, _ = _narrow(g, coarse_samples, lo, glo, hi, ghi, shi, 1e-2)
-        slope = (ghi - glo) / (hi - lo)
-        lo, glo, hi, ghi, shi = _bracket_near(g, num_samples, hi, slope, tf_max)
-    else:
-        lo, glo, hi, ghi, shi = _bracket(g, num_samples, guess, tf_max)
-    lo, _, hi, _, shi = _narrow(g, num_samples, lo, glo, hi, ghi, shi, rtol)
-    return MinimumTimeSearch(tf=hi, lower=lo, solution=shi, lp_solves=g.count,
+    *levels, final = sample_ladder(num_samples, coarse_samples)
+    start = guess
+    for N, step_tol in zip(levels, LEVEL_STEP_TOL):
+        start = _estimate_root(g, N, start, step_tol, tf_max)
+    lower, tf, solution = _certified_root(g, final, start, rtol, tf_max)
+    return MinimumTimeSearch(tf=tf, lower=lower, solution=solution, lp_solves=g.count,
                              history=g.history)
