@@ -26,7 +26,8 @@ _BUILTIN = {
     "design.tf_rtol": 1e-7,  # relative tolerance of the minimum-time search
     "design.velocity_epsilon": 1e-6,  # eps of Eq. (10), relative to d / t_f
     "design.breakaway_margin": 1e-6,  # eps of Eq. (11), relative to max|u|
-    "design.solver_tol": 1e-10,  # absolute tolerance on scaled LP rows
+    "design.solver_tol": 1e-10,  # absolute tolerance on scaled LP rows (search LPs)
+    "design.exact_solver_tol": 1e-12,  # the same for the LP that gives the design
     "design.coarse_samples": 48,  # samples of the coarse pre-search
     "design.max_lp_solves": 80,
     # equivalent control (Eq. 15)

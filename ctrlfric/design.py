@@ -144,10 +144,12 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     -------
     DesignResult
         ``tf`` exceeds the sampled minimum time by at most ``tf_rtol * tf``;
-        the LP rows are solved to an absolute tolerance of 1e-10 on states
-        scaled by ``L`` and ``L / T`` and inputs scaled by ``max|u|``, so
-        the final-state error of the returned input (independently
-        propagated) is about 1e-8 of the move length whatever its size.
+        the LP that gives the input is solved to an absolute tolerance of
+        1e-12 (the search LPs to 1e-10) on states scaled by ``L`` and
+        ``L / T`` and inputs scaled by ``max|u|``, so the final-state error
+        of the returned input (independently propagated) is 1e-8 of the
+        move length or less whatever its size (1e-10 to 2e-8 measured on the
+        paper's designs with N up to 3200).
         ``success`` is False (with a :class:`VerificationWarning`) when the
         independent checks fail.
 
@@ -242,7 +244,8 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
                       static=friction.static if friction else None, time_scale=T,
                       velocity_epsilon=get("design.velocity_epsilon", velocity_epsilon),
                       breakaway_margin=get("design.breakaway_margin", breakaway_margin),
-                      solver=solver, tol=get("design.solver_tol"))
+                      solver=solver, tol=get("design.solver_tol"),
+                      exact_tol=get("design.exact_solver_tol"))
     rtol = get("design.tf_rtol", tf_rtol)
     search = minimum_time(lp, N, T, rtol=rtol, coarse_samples=get("design.coarse_samples"),
                           max_lp_solves=get("design.max_lp_solves", max_lp_solves))

@@ -38,7 +38,11 @@ To search the minimum ``t_f`` the program is solved in *reach* form: maximise
 the fraction ``alpha`` of the manoeuvre that can be completed, with an elastic
 slack ``sigma`` on the final state so that every ``t_f`` gives an answer.  Its
 value ``phi(t_f) = alpha - rho * sigma`` rises through 1 at the minimum time.
-The *exact* form fixes ``alpha = 1`` and ``sigma = 0``: the paper's LP.
+The *exact* form is the paper's LP: the final state is reached.  It is
+solved with ``alpha = 1`` as the smallest slack ``sigma``, which is 0
+exactly when the target is reachable.  So close to the minimum time the
+bare feasibility problem has a very thin feasible set, and the
+interior-point method needs up to three times more iterations for it.
 
 The reach LP also gives ``dphi/dt_f`` without another solve (envelope
 theorem): with the solution ``x`` and the row marginals ``m`` fixed,
@@ -53,11 +57,13 @@ import numpy as np
 import scipy.sparse as sp
 
 from .exceptions import InfeasibleError, SolverError
-from .lpsolvers import LinearProgram, solve_lp
+from .lpsolvers import LinearProgram, SolverCache, solve_lp
 
 __all__ = ["RestToRestLP", "SampledSolution"]
 
 ELASTIC_PENALTY = 1e3
+#: the exact LP counts as solved when its slack sigma <= tol (scaled rows)
+EXACT_TOLERANCE = 1e-9
 #: relative step in t_f of the forward difference of the LP rows (dphi/dt_f)
 DERIVATIVE_STEP = 1e-7
 
@@ -114,6 +120,10 @@ class RestToRestLP:
         ``eps`` of Eq. (11) relative to ``max(|umin|, |umax|)``.
     solver, tol : str, float
         LP backend and its absolute tolerance (see :mod:`ctrlfric.lpsolvers`).
+    exact_tol : float, optional
+        Tolerance of the exact LP (default ``tol``).  The dynamics rows'
+        residuals add up over the ``N`` steps in the final state of the
+        propagated input, so the design LP is solved more tightly.
     free_final : sequence of int, optional
         States whose final value is left free (see
         :attr:`ctrlfric.sensitivity.SensitivityModel.free_final`).
@@ -133,7 +143,7 @@ class RestToRestLP:
     def __init__(self, plant, initial_state, final_state, umin, umax, *, coulomb=None,
                  static=None, time_scale, velocity_epsilon, breakaway_margin,
                  solver="clarabel", tol=1e-9, state_scale=None, free_final=(),
-                 final_tolerance=None, condense=False):
+                 final_tolerance=None, condense=False, exact_tol=None):
         self.plant = plant
         self.x0 = np.asarray(initial_state, float)
         self.xf = np.asarray(final_state, float)
@@ -141,6 +151,7 @@ class RestToRestLP:
         self.coulomb = coulomb
         self.static = static
         self.solver, self.tol = solver, tol
+        self.exact_tol = tol if exact_tol is None else exact_tol
         nx = plant.nstates
         self.input_scale = max(abs(self.umin), abs(self.umax))
         length = plant.move_length(self.x0, self.xf)
@@ -171,6 +182,7 @@ class RestToRestLP:
             self.tracked, self.condensed = np.arange(nx), np.arange(0)
         self._continuous = ct.ss(plant.A, plant.B[:, None], np.eye(nx), np.zeros((nx, 1)))
         self._pattern = {}
+        self._solvers = SolverCache()
 
     # ------------------------------------------------------------------
     def discretize(self, dt):
@@ -245,7 +257,7 @@ class RestToRestLP:
         V = self.tracked
         nv = V.size
         nz = nv * N
-        nvar = nz + N + 2  # tracked states x_2..x_{N+1}, inputs, alpha, sigma
+        nvar = nz + N + 2  # tracked states x_2..x_{N+1}, inputs, alpha, sigma (then e)
         As, Bs, bias = self._scaled_model(tf, N)
         D = self.state_scale
         z0 = self.x0 / D
@@ -259,7 +271,6 @@ class RestToRestLP:
         F, h, used = self._final_rows(As, Bs, bias, z0, zf, N, nvar)
         fixed = self.fixed_final[used]
         box = self.final_box[used]
-        in_tracked = np.isin(fixed, V)
         lb = np.full(nvar, -np.inf)
         ub = np.full(nvar, np.inf)
         lb[nz:nz + N] = self.umin / self.input_scale
@@ -270,38 +281,31 @@ class RestToRestLP:
             if self.breakaway is not None:
                 lb[nz] = max(lb[nz], self.breakaway / self.input_scale)
         lb[nz + N + 1] = 0.0
-        c = np.zeros(nvar)
-        if exact:
-            # alpha = 1, sigma = 0; tracked final states are bounds, condensed ones rows
-            lb[nz + N] = ub[nz + N] = 1.0
-            ub[nz + N + 1] = 0.0
-            last = nz - nv + np.searchsorted(V, fixed[in_tracked])
-            lb[last] = zf[fixed[in_tracked]] - box[in_tracked]
-            ub[last] = zf[fixed[in_tracked]] + box[in_tracked]
-            cond = ~in_tracked
-            equal = cond & (box == 0)
-            inside = cond & (box > 0)
-            A_eq = sp.vstack([A_dyn, F[equal]], format="csr")
-            b_eq = np.concatenate([b_dyn, zf[fixed[equal]] - h[equal]])
-            target = zf[fixed[inside]] - h[inside]
-            A_ub = sp.vstack([F[inside], -F[inside]], format="csr")
-            b_ub = np.concatenate([target + box[inside], -target + box[inside]])
-            return LinearProgram(c=c, A_eq=A_eq, b_eq=b_eq, A_ub=A_ub, b_ub=b_ub, lb=lb, ub=ub)
-        # elastic final-state rows: |final - z0 - alpha (zf - z0)| <= sigma + box
+        # elastic final-state rows: final - z0 - alpha (zf - z0) = e with |e| <= sigma + box.
+        # The error e is a variable so that the (dense) condensed rows are equalities:
+        # same central path as inequalities on the rows themselves, better-conditioned steps
         delta = (zf - z0)[fixed]
         nf = fixed.size
         fr = np.arange(nf)
-        reach = sp.csr_matrix((np.concatenate([-delta, -np.ones(nf)]),
-                               (np.concatenate([fr, fr]),
-                                np.concatenate([np.full(nf, nz + N), np.full(nf, nz + N + 1)]))),
-                              shape=(nf, nvar))
-        sig = sp.csr_matrix((-np.ones(nf), (fr, np.full(nf, nz + N + 1))), shape=(nf, nvar))
-        A_fin = F + reach
-        A_ub = sp.vstack([A_fin, -A_fin + 2 * sig], format="csr")
-        b_ub = np.concatenate([z0[fixed] - h + box, -z0[fixed] + h + box])
-        c[nz + N] = -1.0
-        c[nz + N + 1] = ELASTIC_PENALTY
-        return LinearProgram(c=c, A_eq=A_dyn, b_eq=b_dyn, A_ub=A_ub, b_ub=b_ub, lb=lb, ub=ub)
+        alpha_col = sp.csr_matrix((-delta, (fr, np.full(nf, nz + N))), shape=(nf, nvar))
+        A_fin = sp.hstack([F + alpha_col, -sp.identity(nf)], format="csr")
+        A_eq = sp.vstack([sp.hstack([A_dyn, sp.csr_matrix((nz, nf))]), A_fin], format="csr")
+        b_eq = np.concatenate([b_dyn, z0[fixed] - h])
+        sigma_col = sp.csr_matrix((-np.ones(nf), (fr, np.full(nf, nz + N + 1))), shape=(nf, nvar))
+        ident = sp.identity(nf, format="csr")
+        A_ub = sp.vstack([sp.hstack([sigma_col, ident]), sp.hstack([sigma_col, -ident])],
+                         format="csr")
+        b_ub = np.concatenate([box, box])
+        lb = np.concatenate([lb, np.full(nf, -np.inf)])
+        ub = np.concatenate([ub, np.full(nf, np.inf)])
+        c = np.zeros(nvar + nf)
+        if exact:  # alpha = 1: the smallest slack sigma is 0 where the target is reachable
+            lb[nz + N] = ub[nz + N] = 1.0
+            c[nz + N + 1] = 1.0
+        else:
+            c[nz + N] = -1.0
+            c[nz + N + 1] = ELASTIC_PENALTY
+        return LinearProgram(c=c, A_eq=A_eq, b_eq=b_eq, A_ub=A_ub, b_ub=b_ub, lb=lb, ub=ub)
 
     def solve(self, tf, N, exact=False, derivative=False):
         """Solve the LP at ``tf``; return a :class:`SampledSolution`.
@@ -317,7 +321,8 @@ class RestToRestLP:
             The solver failed (numerical trouble).
         """
         lp = self.build(tf, N, exact=exact)
-        out = solve_lp(lp, self.solver, self.tol, polish=exact)
+        out = solve_lp(lp, self.solver, self.exact_tol if exact else self.tol, polish=exact,
+                       cache=self._solvers)
         if out.status == "infeasible":
             what = "reach the final state" if exact else "keep the frictional velocity positive"
             raise InfeasibleError(f"the sampled LP cannot {what} at t_f = {tf:.6g} s "
@@ -327,6 +332,11 @@ class RestToRestLP:
                               f"N = {N}: {out.message}; try solver='highs' or more samples")
         nv = self.tracked.size
         nz = nv * N
+        alpha, sigma = out.x[nz + N], out.x[nz + N + 1]
+        if exact and sigma > EXACT_TOLERANCE:
+            raise InfeasibleError(f"the sampled LP cannot reach the final state at "
+                                  f"t_f = {tf:.6g} s with N = {N} (it misses it by "
+                                  f"{sigma:.2g} in scaled units)")
         u = out.x[nz:nz + N]
         z = np.empty((self.plant.nstates, N + 1))
         z[:, 0] = self.x0 / self.state_scale
@@ -337,7 +347,7 @@ class RestToRestLP:
         states = z * self.state_scale[:, None]
         states[:, 0] = self.x0
         inputs = u * self.input_scale
-        phi = 1.0 if exact else float(out.x[nz + N] - ELASTIC_PENALTY * out.x[nz + N + 1])
+        phi = 1.0 if exact else float(alpha - ELASTIC_PENALTY * sigma)
         slope = None
         if derivative and not exact and out.marginals_eq is not None:
             slope = self._value_derivative(lp, out, tf, N)

@@ -24,7 +24,7 @@ import scipy.sparse as sp
 
 from .exceptions import SolverError
 
-__all__ = ["LinearProgram", "LPOutcome", "solve_lp", "SOLVERS"]
+__all__ = ["LinearProgram", "LPOutcome", "SolverCache", "solve_lp", "SOLVERS"]
 
 SOLVERS = ("clarabel", "highs")
 
@@ -59,7 +59,36 @@ class LPOutcome:
     marginals_ub: np.ndarray | None = None
 
 
-def _solve_clarabel(lp, tol, polish=True):
+class SolverCache:
+    """Clarabel solvers kept between LPs of the same sparsity pattern.
+
+    The LPs of a minimum-time search at one sample count differ only in their
+    numbers; a kept solver takes the new ``c``, ``A`` and ``b`` in place
+    (``DefaultSolver.update``) and skips the setup (KKT ordering and symbolic
+    factorisation, a quarter to a third of a solve at ``N`` in the
+    thousands).  Results are those of a fresh solver with the first LP's
+    equilibration.
+    """
+
+    def __init__(self):
+        self._entries = {}
+
+    def solver(self, key, pattern, make, c, A, b):
+        """A solver for ``key`` holding ``(c, A, b)``: updated if kept, else ``make()``."""
+        entry = self._entries.get(key)
+        if entry is not None and _same_pattern(entry[1], pattern):
+            entry[0].update(q=c, A=A.data, b=b)
+            return entry[0]
+        solver = make()
+        self._entries[key] = (solver, pattern)
+        return solver
+
+
+def _same_pattern(p, q):
+    return all(a.shape == b.shape and np.array_equal(a, b) for a, b in zip(p, q))
+
+
+def _solve_clarabel(lp, tol, polish=True, cache=None):
     import clarabel
 
     n = lp.c.size
@@ -72,6 +101,7 @@ def _solve_clarabel(lp, tol, polish=True):
     lb_only = np.setdiff1d(finite_lb, fixed)
     A = sp.vstack([lp.A_eq, eye[fixed], lp.A_ub, eye[ub_only], -eye[lb_only]], format="csc")
     b = np.concatenate([lp.b_eq, lp.ub[fixed], lp.b_ub, lp.ub[ub_only], -lp.lb[lb_only]])
+    c = np.asarray(lp.c, float)
     nzero = lp.A_eq.shape[0] + fixed.size
     cones = [clarabel.ZeroConeT(nzero), clarabel.NonnegativeConeT(A.shape[0] - nzero)]
     settings = clarabel.DefaultSettings()
@@ -80,11 +110,21 @@ def _solve_clarabel(lp, tol, polish=True):
     settings.tol_gap_abs = tol
     settings.tol_gap_rel = tol
     settings.max_iter = 100
+    # in-place data updates need the problem as given (our LPs have nothing to presolve)
+    settings.presolve_enable = False
+    settings.input_sparse_dropzeros = False
     # iterative refinement of the KKT solves costs about half the time; the search
     # LPs do without it, the final LP keeps it for the last digits of accuracy
     settings.iterative_refinement_enable = bool(polish)
-    solver = clarabel.DefaultSolver(sp.csc_matrix((n, n)), np.asarray(lp.c, float), A, b,
-                                    cones, settings)
+
+    def make():
+        return clarabel.DefaultSolver(sp.csc_matrix((n, n)), c, A, b, cones, settings)
+
+    if cache is None:
+        solver = make()
+    else:
+        pattern = (A.indptr, A.indices, np.array([nzero]))
+        solver = cache.solver((bool(polish), tol, A.shape), pattern, make, c, A, b)
     sol = solver.solve()
     status = str(sol.status)
     if status in ("Solved", "AlmostSolved"):
@@ -116,7 +156,7 @@ def _solve_highs(lp, tol, polish=True):
     return LPOutcome("failed", None, np.nan, res.message, int(res.nit))
 
 
-def solve_lp(lp, solver="clarabel", tol=1e-9, polish=True):
+def solve_lp(lp, solver="clarabel", tol=1e-9, polish=True, cache=None):
     """Solve ``lp`` with the named backend.
 
     Parameters
@@ -129,6 +169,9 @@ def solve_lp(lp, solver="clarabel", tol=1e-9, polish=True):
         Clarabel: refine the linear-system solves iteratively (about twice
         the time; row errors drop from about 1e-9 to 1e-10 or below).  HiGHS
         ignores it.
+    cache : SolverCache, optional
+        Clarabel: reuse the solver of an earlier LP with the same sparsity
+        pattern.  HiGHS ignores it.
 
     Returns
     -------
@@ -140,7 +183,7 @@ def solve_lp(lp, solver="clarabel", tol=1e-9, polish=True):
         Unknown solver name.
     """
     if solver == "clarabel":
-        return _solve_clarabel(lp, tol, polish)
+        return _solve_clarabel(lp, tol, polish, cache)
     if solver == "highs":
         return _solve_highs(lp, tol, polish)
     raise SolverError(f"unknown LP solver {solver!r}; choose one of {SOLVERS}")

@@ -15,10 +15,11 @@ of a move), on a ladder of sample counts:
 2. for large ``N`` an intermediate grid of about ``sqrt(coarse_samples N)``
    samples, to a relative step of 1e-5;
 3. the requested ``N``: Newton estimates of the root, each aimed
-   ``0.3 rtol t_f`` below it, until a reach LP ``lo`` with ``phi < 1`` (so
-   the exact LP is infeasible there) lies within ``0.45 rtol t_f`` of the
-   estimate.  The exact LP is then solved at ``hi``, ``0.5 rtol t_f`` above
-   the estimate: its solution is the design, and ``hi - lo <= rtol hi``.
+   ``0.45 rtol t_f`` below it, until a reach LP ``lo`` with ``phi < 1`` (so
+   the exact LP is infeasible there) lies within ``0.65 rtol t_f`` of the
+   estimate.  The exact LP is then solved at ``hi``, up to ``0.5 rtol t_f``
+   above the estimate: its solution is the design, and
+   ``hi - lo <= 0.95 rtol hi``.
 
 Steps stay inside the bracket once there is one (regula falsi when Newton
 leaves it, bisection when it stalls) and at most halve or double ``t_f``
@@ -37,11 +38,11 @@ from .exceptions import InfeasibleError, SolverError
 __all__ = ["MinimumTimeSearch", "minimum_time"]
 
 #: the last reach LP aims this many ``rtol t_f`` below the root estimate
-AIM_BELOW = 0.3
+AIM_BELOW = 0.45
 #: the exact LP is solved this many ``rtol t_f`` above the root estimate ...
 HI_OFFSET = 0.5
 #: ... once a reach LP below the root is within this many ``rtol t_f`` of it
-HI_WINDOW = 0.45
+HI_WINDOW = 0.65
 #: exact-LP attempts moved up by ``rtol t_f`` when the solver rejects one
 MAX_EXACT_RETRIES = 3
 #: relative Newton step at which the coarse and intermediate grids stop
