@@ -138,9 +138,14 @@ def _solve_clarabel(lp, tol, polish=True, cache=None):
     return LPOutcome("failed", None, np.nan, status, sol.iterations)
 
 
+#: smallest feasibility tolerance HiGHS accepts
+HIGHS_MIN_TOL = 1e-10
+
+
 def _solve_highs(lp, tol, polish=True):
     from scipy.optimize import linprog
 
+    tol = max(tol, HIGHS_MIN_TOL)  # a vertex solution is exact to rounding anyway
     res = linprog(lp.c, A_ub=lp.A_ub if lp.A_ub.shape[0] else None,
                   b_ub=lp.b_ub if lp.A_ub.shape[0] else None,
                   A_eq=lp.A_eq, b_eq=lp.b_eq, bounds=np.column_stack([lp.lb, lp.ub]),
@@ -164,7 +169,8 @@ def solve_lp(lp, solver="clarabel", tol=1e-9, polish=True, cache=None):
     lp : LinearProgram
     solver : {'clarabel', 'highs'}
     tol : float
-        Absolute feasibility and optimality tolerance on the (scaled) rows.
+        Absolute feasibility and optimality tolerance on the (scaled) rows
+        (HiGHS: at least 1e-10, its smallest).
     polish : bool
         Clarabel: refine the linear-system solves iteratively (about twice
         the time; row errors drop from about 1e-9 to 1e-10 or below).  HiGHS
