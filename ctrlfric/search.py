@@ -14,12 +14,13 @@ of a move), on a ladder of sample counts:
    estimate, to a relative step of 1e-3;
 2. for large ``N`` an intermediate grid of about ``sqrt(coarse_samples N)``
    samples, to a relative step of 1e-5;
-3. the requested ``N``: Newton estimates of the root, each aimed
-   ``0.45 rtol t_f`` below it, until a reach LP ``lo`` with ``phi < 1`` (so
-   the exact LP is infeasible there) lies within ``0.65 rtol t_f`` of the
-   estimate.  The exact LP is then solved at ``hi``, up to ``0.5 rtol t_f``
-   above the estimate: its solution is the design, and
-   ``hi - lo <= 0.95 rtol hi``.
+3. the requested ``N``: Newton estimates of the root, each aimed below it,
+   until a reach LP ``lo`` with ``phi < 1`` (so the exact LP is infeasible
+   there) lies so close that ``hi = lo + 0.95 rtol t_f`` is predicted to have
+   ``phi >= 1 + 3e-8``.  The exact LP is then solved at ``hi`` (at most
+   ``0.3 rtol t_f`` or that margin above the estimate): its solution is the
+   design, and ``hi - lo <= 0.95 rtol hi``.  The reach LPs aim at the middle
+   of that window of ``lo`` points.
 
 Steps stay inside the bracket once there is one (regula falsi when Newton
 leaves it, bisection when it stalls) and at most halve or double ``t_f``
@@ -37,12 +38,10 @@ from .exceptions import InfeasibleError, SolverError
 
 __all__ = ["MinimumTimeSearch", "minimum_time"]
 
-#: the last reach LP aims this many ``rtol t_f`` below the root estimate
-AIM_BELOW = 0.45
-#: the exact LP is solved this many ``rtol t_f`` above the root estimate ...
-HI_OFFSET = 0.5
-#: ... once a reach LP below the root is within this many ``rtol t_f`` of it
-HI_WINDOW = 0.65
+#: the exact LP is solved where the reach value is predicted at least this far above 1 ...
+EXACT_MARGIN = 3e-8
+#: ... and at least this many ``rtol t_f`` above the root estimate
+HI_OFFSET = 0.3
 #: exact-LP attempts moved up by ``rtol t_f`` when the solver rejects one
 MAX_EXACT_RETRIES = 3
 #: relative Newton step at which the coarse and intermediate grids stop
@@ -203,9 +202,13 @@ def _certified_root(g, N, start, rtol, tf_max):
         bracket.add(p)
         est = _newton_estimate(p, bracket, previous)
         lo = bracket.lo
-        if lo is not None and est - lo.tf <= HI_WINDOW * rtol * est:
+        # t_f above the root where phi exceeds 1 by EXACT_MARGIN (phi's slope from p)
+        slope = p.solution.dphi_dtf
+        margin = EXACT_MARGIN / slope if slope and slope > 0 else 0.5 * rtol * est
+        widest = 0.95 * rtol * est  # hi - lo allowed
+        if lo is not None and lo.tf + widest >= est + margin:
             # the root is pinned just above lo: the exact LP at hi gives the design
-            hi = min(est * (1 + HI_OFFSET * rtol), lo.tf / (1 - 0.95 * rtol))
+            hi = min(est + max(margin, HI_OFFSET * rtol * est), lo.tf + widest)
             for attempt in range(MAX_EXACT_RETRIES + 1):
                 solution = g.exact(hi * (1 + rtol) ** attempt, N)
                 if not isinstance(solution, Exception):
@@ -214,7 +217,8 @@ def _certified_root(g, N, start, rtol, tf_max):
                                  f"{hi:.6g} s (N = {N}): {solution}")
         if bracket.closed:
             shrink.append(bracket.width())
-        est *= 1.0 - AIM_BELOW * rtol  # aim just below the root: a close lo point
+        # aim into the window of lo points that let the exact LP follow
+        est -= 0.5 * max(widest - margin, 0.1 * rtol * est)
         if len(shrink) >= 3 and shrink[-1] > 0.5 * shrink[-3]:  # Newton stalls: bisect
             est = 0.5 * (bracket.lo.tf + bracket.hi.tf)
             shrink.clear()
