@@ -6,7 +6,7 @@ import numpy as np
 
 from .config import get
 from .equivalent import equivalent_control, stuck_intervals
-from .exceptions import CtrlfricError, InfeasibleError, ModelError
+from .exceptions import CtrlfricError, ModelError
 from .friction import Friction
 from .lp import RestToRestLP
 from .plant import frictional_plant
@@ -148,7 +148,7 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
         1e-12 (the search LPs to 1e-10) on states scaled by ``L`` and
         ``L / T`` and inputs scaled by ``max|u|``, so the final-state error
         of the returned input (independently propagated) is 1e-8 of the
-        move length or less whatever its size (1e-10 to 2e-8 measured on the
+        move length or less whatever its size (4e-11 to 2e-8 measured on the
         paper's designs with N up to 3200).
         ``success`` is False (with a :class:`VerificationWarning`) when the
         independent checks fail.
