@@ -89,12 +89,15 @@ class _Counter:
     def __init__(self, lp, budget):
         self.lp, self.budget, self.count, self.history = lp, budget, 0, []
 
-    def __call__(self, tf, N):
+    def _spend(self):
         if self.count >= self.budget:
             raise InfeasibleError(f"the minimum-time search used its budget of "
                                   f"{self.budget} LPs without converging; raise "
                                   "max_lp_solves or loosen tf_rtol")
         self.count += 1
+
+    def __call__(self, tf, N):
+        self._spend()
         sol = self.lp.solve(tf, N, derivative=True)
         self.history.append((N, tf, sol.phi))
         root = np.sqrt(abs(sol.phi))
@@ -106,10 +109,7 @@ class _Counter:
 
     def exact(self, tf, N):
         """The exact LP's solution at ``tf``, or the error that rejected it."""
-        if self.count >= self.budget:
-            raise InfeasibleError(f"the minimum-time search used its budget of "
-                                  f"{self.budget} LPs; raise max_lp_solves")
-        self.count += 1
+        self._spend()
         try:
             sol = self.lp.solve(tf, N, exact=True)
         except (InfeasibleError, SolverError) as err:  # marginal so close to the minimum
