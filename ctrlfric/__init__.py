@@ -13,7 +13,7 @@ from .design import design_rest_to_rest, rigid_translation
 from .energy import residual_energy
 from .equivalent import equivalent_control, stuck_intervals
 from .exceptions import (CtrlfricError, InfeasibleError, ModelError, NonCollocatedError,
-                         SolverError, VerificationWarning)
+                         SamplingWarning, SolverError, VerificationWarning)
 from .friction import Friction
 from .pulses import PulseSequence
 from .refine import RefinedDesign, refine
@@ -37,6 +37,6 @@ __all__ = [
     "residual_energy_sweep", "residual_energy_plot", "RangeRobustness",
     "robust_tradeoff", "RobustTradeoff",
     "CtrlfricError", "ModelError", "NonCollocatedError", "InfeasibleError", "SolverError",
-    "VerificationWarning",
+    "VerificationWarning", "SamplingWarning",
     "config", "paper", "plant",
 ]

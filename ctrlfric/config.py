@@ -32,10 +32,15 @@ _BUILTIN = {
     "design.max_lp_solves": 80,
     # equivalent control (Eq. 15)
     "equivalent.stuck_tolerance": 1e-4,  # stuck if v <= eps + tol * d / t_f
+    "equivalent.hold_margin": 1e-3,  # switch off only if |spring| <= (1 - margin) f_s
     # verification
-    "verify.linear_rtol": 1e-6,  # final-state error of the ZOH propagation
-    "verify.position_rtol": 2e-2,  # nonlinear final position error / distance
-    "verify.energy_rtol": 2e-2,  # nonlinear residual energy / manoeuvre energy
+    "verify.linear_rtol": 1e-6,  # final-state error of the ZOH propagation (scaled)
+    "verify.position_rtol": 1e-6,  # nonlinear final position error / L (sliding designs)
+    "verify.energy_rtol": 1e-10,  # nonlinear residual energy / (1/2 M (L/t_f)^2)
+    "verify.stiction_position_rtol": 1e-3,  # the same for designs that hold the body stuck
+    "verify.stiction_energy_rtol": 1e-5,
+    "verify.backward_rtol": 1e-9,  # stick-slip backward travel / L
+    "verify.velocity_rtol": 1e-8,  # negative velocity between samples / (L / t_f)
 }
 
 defaults = dict(_BUILTIN)

@@ -1,14 +1,17 @@
 """Friction-aware minimum-time rest-to-rest design (paper Sections 2-4)."""
 
 import time as _time
+import warnings
 
 import numpy as np
 
 from .config import get
 from .equivalent import equivalent_control, stuck_intervals
-from .exceptions import CtrlfricError, ModelError
+from .exceptions import CtrlfricError, InfeasibleError, ModelError, SamplingWarning, SolverError
+from .intersample import fastest_period, find_cuts
 from .friction import Friction
 from .lp import RestToRestLP
+from .lpsolvers import SOLVERS
 from .plant import frictional_plant
 from .result import DesignResult
 from .robust import RangeRobustness, multi_model
@@ -76,6 +79,61 @@ def _rigid_time(plant, length, umin, umax, coulomb):
     if decel <= 0:
         decel = accel
     return float(np.sqrt(2 * length * plant.total_mass * (1 / accel + 1 / decel)))
+
+
+def _longest_period(plant):
+    """Longest natural period of the physical plant's non-rigid modes (0 if none)."""
+    if plant.M is not None:  # undamped frequencies: w^2 = eig(M^-1 K), rigid modes at 0
+        w = np.sqrt(np.clip(np.linalg.eigvals(np.linalg.solve(plant.M, plant.K)).real, 0, None))
+    else:
+        n = plant.physical_states or plant.nstates
+        w = np.abs(np.linalg.eigvals(plant.A[:n, :n]))
+    top = float(w.max()) if w.size else 0.0
+    slow = w[w > 1e-6 * top]
+    return float(2 * np.pi / slow.min()) if slow.size else 0.0
+
+
+#: rounds of cuts (intersample velocity, breakaway) added and searched again
+MAX_CUT_ROUNDS = 8
+#: the search gives up above this many times the manoeuvre's time scale
+TF_MAX_FACTOR = 100.0
+
+
+def _search_with_cuts(lp, N, T, stuck_tolerance, rtol, coarse_samples, budget, tf_max):
+    """Minimum-time search, then cuts and searches again until no cut is violated.
+
+    Returns the last :class:`~ctrlfric.search.MinimumTimeSearch`, the LPs
+    solved in all and the number of cut rounds.
+    """
+    search = minimum_time(lp, N, T, rtol=rtol, coarse_samples=coarse_samples,
+                          max_lp_solves=budget, tf_max=tf_max)
+    solves, rounds = search.lp_solves, 0
+    while rounds < MAX_CUT_ROUNDS:
+        velocity, breakaway = find_cuts(lp, search.solution, stuck_tolerance)
+        if not (velocity or breakaway):
+            break
+        rounds += 1
+        lp.add_cuts(N, search.tf / N, velocity, breakaway)
+        if budget - solves <= 0:
+            raise InfeasibleError(f"the minimum-time search used its budget of {budget} LPs "
+                                  "while keeping the velocity positive between samples; "
+                                  "raise max_lp_solves or num_samples")
+        search = minimum_time(lp, N, search.tf, rtol=rtol, max_lp_solves=budget - solves,
+                              tf_max=tf_max, coarse=False)
+        solves += search.lp_solves
+    return search, solves, rounds
+
+
+def _sampling_check(plant, tf, N):
+    """Warn when the sample interval exceeds half the fastest mode's period."""
+    n = plant.physical_states or plant.nstates
+    period = fastest_period(plant.A[:n, :n])
+    if np.isfinite(period) and tf / N > 0.5 * period:
+        need = int(np.ceil(4 * tf / period))
+        warnings.warn(f"the sample interval {tf / N:.3g} s is longer than half the period of "
+                      f"the plant's fastest mode ({1 / period:.4g} Hz, period {period:.3g} s): "
+                      f"the input cannot shape that mode; num_samples >= {need} resolves it",
+                      SamplingWarning, stacklevel=3)
 
 
 def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=None,
@@ -192,6 +250,8 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     umin, umax = _bounds(umax, umin, positive)
     friction = _friction(friction)
     solver = get("design.solver", solver)
+    if solver not in SOLVERS:
+        raise SolverError(f"unknown LP solver {solver!r}; choose one of {SOLVERS}")
     coulomb = friction.coulomb if friction else 0.0
 
     pos = plant.position_index
@@ -219,7 +279,9 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     if length == 0:
         raise CtrlfricError("initial_state and final_state must differ")
     move = abs(xf_[pos] - x0_[pos]) if pos is not None and xf_[pos] != x0_[pos] else length
-    T = _rigid_time(plant, move, lo, hi, coulomb)
+    # time scale: the rigid-body time, or half the slowest mode's period for small moves
+    # (their minimum time is set by the vibration, not by the force)
+    T = max(_rigid_time(plant, move, lo, hi, coulomb), 0.5 * _longest_period(plant))
     # the LP may run on an augmented plant: sensitivity states or model copies
     augmented = sensitivity = None
     if robust is not None:
@@ -247,34 +309,38 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
                       solver=solver, tol=get("design.solver_tol"),
                       exact_tol=get("design.exact_solver_tol"))
     rtol = get("design.tf_rtol", tf_rtol)
-    search = minimum_time(lp, N, T, rtol=rtol, coarse_samples=get("design.coarse_samples"),
-                          max_lp_solves=get("design.max_lp_solves", max_lp_solves))
-    tf, solution, lp_solves = search.tf, search.solution, search.lp_solves
+    stuck_tolerance = get("equivalent.stuck_tolerance") * length / T
+    search, lp_solves, cut_rounds = _search_with_cuts(
+        lp, N, T, stuck_tolerance, rtol, get("design.coarse_samples"),
+        get("design.max_lp_solves", max_lp_solves), TF_MAX_FACTOR * T)
+    tf, solution = search.tf, search.solution
+    _sampling_check(plant, tf, N)
     velocity = solution.states[plant.velocity_index]
+    nx = plant.nstates
     if friction is not None:
-        stuck, arriving = stuck_intervals(velocity, lp.velocity_floor,
-                                          get("equivalent.stuck_tolerance") * length / T)
+        stuck, arriving = stuck_intervals(velocity, lp.velocity_floor, stuck_tolerance)
         u_eq = equivalent_control(solution.inputs, stuck, friction.static, friction.coulomb,
-                                  arriving)
+                                  spring_force=plant.applied_force(solution.states[:nx], 0.0),
+                                  hold_margin=get("equivalent.hold_margin"))
     else:
-        stuck = np.zeros(N, dtype=bool)
+        stuck = arriving = np.zeros(N, dtype=bool)
         u_eq = solution.inputs.copy()
     design_seconds = _time.perf_counter() - started
 
     t_grid = np.linspace(0.0, tf, N + 1)
     u_raw = direction * solution.inputs
     u_eq = direction * u_eq
-    nx = plant.nstates
     states = direction * solution.states[:nx]
     sensitivity_states = direction * solution.states[nx:] if sensitivity else None
     umin, umax = sorted((direction * lo, direction * hi))
     checked = _time.perf_counter()
     verification = verify_input(plant, sysobj, friction, t_grid, u_raw, u_eq, x0_, xf_,
-                                umin, umax, direction=direction)
+                                umin, umax, direction=direction, stuck=stuck)
     verify_seconds = _time.perf_counter() - checked
     return DesignResult.build(
         sys=sysobj, plant=plant, friction=friction, tf=tf, num_samples=N, time=t_grid,
-        inputs=u_raw, inputs_equivalent=u_eq, states=states, stuck=stuck,
+        inputs=u_raw, inputs_equivalent=u_eq, states=states, stuck=stuck, arriving=arriving,
+        cut_rounds=cut_rounds,
         initial_state=x0_, final_state=xf_, umin=umin, umax=umax, positive=positive,
         direction=direction, search=search, lp_solves=lp_solves,
         design_seconds=design_seconds, verify_seconds=verify_seconds,

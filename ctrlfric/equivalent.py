@@ -40,7 +40,8 @@ def stuck_intervals(frictional_velocity, velocity_floor, tolerance):
     return low[:-1] & low[1:], ~low[:-1] & low[1:]
 
 
-def equivalent_control(inputs, stuck, static, coulomb, arriving=None):
+def equivalent_control(inputs, stuck, static, coulomb, arriving=None, spring_force=None,
+                       hold_margin=1e-3):
     """Equivalent input of Eq. (15) for the positive-direction problem.
 
     While the body is stuck Coulomb friction does not act, so it is removed
@@ -65,6 +66,15 @@ def equivalent_control(inputs, stuck, static, coulomb, arriving=None):
         Friction forces ``f_s`` and ``f_c``.
     arriving : ndarray of bool, shape (N,), optional
         Arrival intervals (:func:`stuck_intervals`).
+    spring_force : ndarray, shape (N + 1,), optional
+        Force of the springs and dampers on the frictional body at the
+        samples (``u_s`` of Eq. 3 without the input).  When given, the input
+        is switched off only where static friction holds the body against
+        it with a margin at *both* ends of the interval,
+        ``|spring_force| <= (1 - hold_margin) f_s``: the paper warns that
+        switching off near the bound lets the body move (Section 3).
+    hold_margin : float, optional
+        Relative margin of that test (default 1e-3).
 
     Returns
     -------
@@ -81,6 +91,9 @@ def equivalent_control(inputs, stuck, static, coulomb, arriving=None):
     stuck = np.asarray(stuck, dtype=bool)
     u[stuck] -= coulomb
     in_band = stuck & (np.abs(u) < static)
+    if spring_force is not None:
+        f = np.abs(np.asarray(spring_force, dtype=float))
+        in_band &= np.maximum(f[:-1], f[1:]) <= (1.0 - hold_margin) * static
     u[in_band] = 0.0
     if arriving is not None:
         arriving = np.asarray(arriving, dtype=bool) & ~stuck

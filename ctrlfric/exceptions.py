@@ -12,6 +12,7 @@ __all__ = [
     "InfeasibleError",
     "SolverError",
     "VerificationWarning",
+    "SamplingWarning",
 ]
 
 
@@ -52,3 +53,23 @@ class SolverError(CtrlfricError):
 
 class VerificationWarning(UserWarning):
     """A design failed its independent verification (``success`` is False)."""
+
+
+class SamplingWarning(UserWarning):
+    """The sample interval is too long to shape the plant's fastest mode.
+
+    The design is still verified (the frictional velocity is checked and kept
+    positive between samples), but the sampled input cannot act on that mode
+    within one period; the message names the mode and the ``num_samples``
+    that would resolve it.
+
+    Examples
+    --------
+    >>> import warnings, ctrlfric as cf
+    >>> sys = cf.mass_spring_chain([1.0, 0.01], 1e4)  # a 160 Hz mode
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     res = cf.design_rest_to_rest(sys, [1, 1, 0, 0], umax=10, num_samples=20)
+    >>> any(issubclass(w.category, cf.SamplingWarning) for w in caught)
+    True
+    """

@@ -57,6 +57,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .exceptions import InfeasibleError, SolverError
+from .intersample import CutSet, IntersampleGrid, points_per_interval
 from .lpsolvers import LinearProgram, SolverCache, solve_lp
 
 __all__ = ["RestToRestLP", "SampledSolution"]
@@ -167,6 +168,7 @@ class RestToRestLP:
         self.time_scale = time_scale
         self.velocity_floor = velocity_epsilon * length / time_scale
         self.frictional = coulomb is not None
+        self.breakaway_margin = breakaway_margin
         self.breakaway = None
         v0 = self.x0[plant.velocity_index]
         if self.frictional and v0 == 0.0:
@@ -183,6 +185,64 @@ class RestToRestLP:
         self._continuous = ct.ss(plant.A, plant.B[:, None], np.eye(nx), np.zeros((nx, 1)))
         self._pattern = {}
         self._solvers = SolverCache()
+        self.intersample = IntersampleGrid(plant.A, plant.B, plant.velocity_index)
+        self.cuts = {}
+
+    # ------------------------------------------------------------------
+    def cut_set(self, N, dt):
+        """The :class:`~ctrlfric.intersample.CutSet` of ``N`` (made on first use at ``dt``)."""
+        if N not in self.cuts:
+            points, _ = points_per_interval(dt, self.intersample.period)
+            self.cuts[N] = CutSet(points)
+        return self.cuts[N]
+
+    def add_cuts(self, N, dt, velocity=(), breakaway=()):
+        """Add cut rows at ``N`` samples (see :func:`ctrlfric.intersample.find_cuts`)."""
+        cuts = self.cut_set(N, dt)
+        cuts.velocity.update(velocity)
+        cuts.breakaway.update(breakaway)
+
+    def _cut_rows(self, tf, N, nvar):
+        """Inequality rows ``A x <= b`` of the cuts at ``N`` (scaled), or None."""
+        cuts = self.cuts.get(N)
+        if not cuts:
+            return None
+        plant, V, D, s = self.plant, self.tracked, self.state_scale, self.input_scale
+        nv, nz = V.size, V.size * N
+        z0 = self.x0 / D
+        vel = plant.velocity_index
+        rows, cols, vals, rhs = [], [], [], []
+
+        def add(k, state_coef, input_coef, bound):
+            # state_coef . z_k + input_coef w_k >= bound, written as -(...) <= -bound
+            r = len(rhs)
+            const = 0.0
+            if k == 0:
+                const = state_coef @ z0
+            else:
+                rows.extend([r] * nv)
+                cols.extend((k - 1) * nv + np.arange(nv))
+                vals.extend(-state_coef[V])
+            rows.append(r)
+            cols.append(nz + k)
+            vals.append(-input_coef)
+            rhs.append(const - bound)
+
+        Dv, floor = D[vel], self.velocity_floor
+        for k, fraction in sorted(cuts.velocity):  # v >= eps
+            c, g = self.intersample.row_at(tf / N, fraction)
+            add(k, c * D / Dv, g * s / Dv, (g * self.coulomb + floor) / Dv)
+        need = self.static + self.breakaway_margin * s if self.frictional else 0.0
+        for k in sorted(cuts.breakaway):
+            add(k, plant.A[vel] * D / (plant.input_gain * s), 1.0, need / s)
+        # elastic like the final rows: a cut may be missed by the slack sigma, so the
+        # reach LP always has an answer and the exact LP (sigma = 0) enforces every cut
+        m = len(rhs)
+        rows.extend(range(m))
+        cols.extend([nz + N + 1] * m)
+        vals.extend([-1.0] * m)
+        A = sp.csr_matrix((vals, (rows, cols)), shape=(m, nvar))
+        return A, np.asarray(rhs, float)
 
     # ------------------------------------------------------------------
     def discretize(self, dt):
@@ -217,7 +277,7 @@ class RestToRestLP:
         bias = -Bd * (self.coulomb or 0.0) / D
         return As, Bs, bias
 
-    def _final_rows(self, As, Bs, bias, z0, zf, N, nvar):
+    def _final_rows(self, As, Bs, bias, z0, zf, N, nvar, used=None):
         """Final values of the fixed states as ``F @ vars + h`` (scaled).
 
         Tracked states are the last block of state variables; condensed ones
@@ -230,14 +290,19 @@ class RestToRestLP:
         nv = self.tracked.size
         nz = nv * N
         in_tracked = np.isin(fixed, self.tracked)
+        keep = used
         used = np.arange(fixed.size)
         h = np.zeros(fixed.size)
         G = None
         if not in_tracked.all():
             G, h = condensed_final_response(As, Bs, bias, z0, N, fixed)
-            offsets = np.column_stack([h - z0[fixed], (zf - z0)[fixed]])
-            implied = implied_rows(G, offsets, candidates=~in_tracked & (self.final_box == 0))
-            used = np.flatnonzero(~implied)
+            if keep is None:
+                offsets = np.column_stack([h - z0[fixed], (zf - z0)[fixed]])
+                implied = implied_rows(G, offsets,
+                                       candidates=~in_tracked & (self.final_box == 0))
+                used = np.flatnonzero(~implied)
+            else:  # the same rows as an earlier build (the derivative's moved LP)
+                used = np.asarray(keep)
         ft = np.flatnonzero(in_tracked[used])
         position = np.searchsorted(self.tracked, fixed[used][ft])
         F = sp.csr_matrix((np.ones(ft.size), (ft, nz - nv + position)),
@@ -251,8 +316,12 @@ class RestToRestLP:
         hu[ft] = 0.0
         return F, hu, used
 
-    def build(self, tf, N, exact=False):
-        """Assemble the scaled LP at final time ``tf`` with ``N`` samples."""
+    def build(self, tf, N, exact=False, final_rows=None):
+        """Assemble the scaled LP at final time ``tf`` with ``N`` samples.
+
+        ``final_rows`` forces the final conditions kept (by default those
+        that :func:`implied_rows` does not drop).
+        """
         plant = self.plant
         V = self.tracked
         nv = V.size
@@ -268,7 +337,7 @@ class RestToRestLP:
         A_dyn = sp.csr_matrix((data, (rows, cols)), shape=(nz, nvar))
         b_dyn = np.tile(bias[V], N)
         b_dyn[:nv] += As[V] @ z0
-        F, h, used = self._final_rows(As, Bs, bias, z0, zf, N, nvar)
+        F, h, used = self._final_rows(As, Bs, bias, z0, zf, N, nvar, used=final_rows)
         fixed = self.fixed_final[used]
         box = self.final_box[used]
         lb = np.full(nvar, -np.inf)
@@ -296,6 +365,11 @@ class RestToRestLP:
         A_ub = sp.vstack([sp.hstack([sigma_col, ident]), sp.hstack([sigma_col, -ident])],
                          format="csr")
         b_ub = np.concatenate([box, box])
+        cut = self._cut_rows(tf, N, nvar)
+        if cut is not None:
+            A_ub = sp.vstack([A_ub, sp.hstack([cut[0], sp.csr_matrix((cut[0].shape[0], nf))])],
+                             format="csr")
+            b_ub = np.concatenate([b_ub, cut[1]])
         lb = np.concatenate([lb, np.full(nf, -np.inf)])
         ub = np.concatenate([ub, np.full(nf, np.inf)])
         c = np.zeros(nvar + nf)
@@ -305,12 +379,14 @@ class RestToRestLP:
         else:
             c[nz + N] = -1.0
             c[nz + N + 1] = ELASTIC_PENALTY
-        return LinearProgram(c=c, A_eq=A_eq, b_eq=b_eq, A_ub=A_ub, b_ub=b_ub, lb=lb, ub=ub)
+        return LinearProgram(c=c, A_eq=A_eq, b_eq=b_eq, A_ub=A_ub, b_ub=b_ub, lb=lb, ub=ub,
+                             final_rows=used)
 
-    def solve(self, tf, N, exact=False, derivative=False):
+    def solve(self, tf, N, exact=False, derivative=False, solver=None):
         """Solve the LP at ``tf``; return a :class:`SampledSolution`.
 
-        ``derivative=True`` (reach form) also fills ``dphi_dtf``.
+        ``derivative=True`` (reach form) also fills ``dphi_dtf``; ``solver``
+        overrides the LP's backend for this solve.
 
         Raises
         ------
@@ -321,22 +397,25 @@ class RestToRestLP:
             The solver failed (numerical trouble).
         """
         lp = self.build(tf, N, exact=exact)
-        out = solve_lp(lp, self.solver, self.exact_tol if exact else self.tol, polish=exact,
+        solver = self.solver if solver is None else solver
+        out = solve_lp(lp, solver, self.exact_tol if exact else self.tol, polish=exact,
                        cache=self._solvers)
         if out.status == "infeasible":
             what = "reach the final state" if exact else "keep the frictional velocity positive"
             raise InfeasibleError(f"the sampled LP cannot {what} at t_f = {tf:.6g} s "
                                   f"with N = {N} ({out.message})")
         if out.status != "optimal":
-            raise SolverError(f"the LP solver {self.solver!r} failed at t_f = {tf:.6g} s, "
+            raise SolverError(f"the LP solver {solver!r} failed at t_f = {tf:.6g} s, "
                               f"N = {N}: {out.message}; try solver='highs' or more samples")
         nv = self.tracked.size
         nz = nv * N
         alpha, sigma = out.x[nz + N], out.x[nz + N + 1]
         if exact and sigma > EXACT_TOLERANCE:
-            raise InfeasibleError(f"the sampled LP cannot reach the final state at "
+            err = InfeasibleError(f"the sampled LP cannot reach the final state at "
                                   f"t_f = {tf:.6g} s with N = {N} (it misses it by "
                                   f"{sigma:.2g} in scaled units)")
+            err.slack = float(sigma)
+            raise err
         u = out.x[nz:nz + N]
         z = np.empty((self.plant.nstates, N + 1))
         z[:, 0] = self.x0 / self.state_scale
@@ -362,7 +441,7 @@ class RestToRestLP:
         ``dphi/dt_f = m_eq . dr_eq/dt_f + m_ub . dr_ub/dt_f`` at fixed ``x*``.
         """
         step = DERIVATIVE_STEP * tf
-        moved = self.build(tf + step, N)
+        moved = self.build(tf + step, N, final_rows=lp.final_rows)
         x = out.x
         d_eq = ((moved.A_eq @ x - moved.b_eq) - (lp.A_eq @ x - lp.b_eq)) / step
         d_ub = ((moved.A_ub @ x - moved.b_ub) - (lp.A_ub @ x - lp.b_ub)) / step

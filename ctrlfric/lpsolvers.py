@@ -40,6 +40,8 @@ class LinearProgram:
     b_ub: np.ndarray
     lb: np.ndarray
     ub: np.ndarray
+    #: positions of the final conditions kept by the builder (None: all)
+    final_rows: np.ndarray | None = None
 
 
 @dataclass

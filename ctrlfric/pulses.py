@@ -12,9 +12,10 @@ import numpy as np
 from .exceptions import CtrlfricError
 from .validation import finite_array
 
-__all__ = ["PulseSequence", "BANG", "OFF", "COMPENSATION"]
+__all__ = ["PulseSequence", "BANG", "OFF", "COMPENSATION", "TRANSITION"]
 
-BANG, OFF, COMPENSATION = "bang", "off", "compensation"
+BANG, OFF, COMPENSATION, TRANSITION = "bang", "off", "compensation", "transition"
+KINDS = (BANG, OFF, COMPENSATION, TRANSITION)
 
 
 class PulseSequence:
@@ -28,8 +29,11 @@ class PulseSequence:
     amplitudes : array_like
         ``m`` values; ``amplitudes[i]`` holds on ``[t_i, t_{i+1})``.
     kinds : sequence of str, optional
-        Kind of each piece: ``'bang'`` (at an input bound), ``'off'`` (zero)
-        or ``'compensation'`` (holding a stuck body, Section 3).  Inferred
+        Kind of each piece: ``'bang'`` (at an input bound), ``'off'`` (zero),
+        ``'compensation'`` (holding a stuck body, Section 3) or
+        ``'transition'`` (one sample between two off segments: the sampled
+        LP placing the instant at which the body comes to rest on its grid;
+        it shrinks with the sample interval and is not a pulse).  Inferred
         from the amplitudes when omitted (nonzero is ``'bang'``).
 
     Examples
@@ -53,8 +57,9 @@ class PulseSequence:
         if kinds is None:
             kinds = [OFF if v == 0 else BANG for v in a]
         kinds = list(kinds)
-        if len(kinds) != a.size or not set(kinds) <= {BANG, OFF, COMPENSATION}:
-            raise CtrlfricError("kinds must give 'bang', 'off' or 'compensation' per piece")
+        if len(kinds) != a.size or not set(kinds) <= set(KINDS):
+            raise CtrlfricError("kinds must give 'bang', 'off', 'compensation' or "
+                                "'transition' per piece")
         self.breakpoints, self.amplitudes, self.kinds = t, a, kinds
 
     # ---- description ------------------------------------------------------
@@ -89,12 +94,14 @@ class PulseSequence:
         return np.array([seg[0] for seg in self.segments()[1:]])
 
     def pulses(self):
-        """Nonzero segments as a list of ``{'start', 'end', 'amplitude'}`` dicts.
+        """Bang and compensation segments as ``{'start', 'end', 'amplitude', 'kind'}`` dicts.
 
-        A compensation segment's amplitude is its mean value.
+        A compensation segment's amplitude is its mean value.  Transition
+        pieces (see the class notes) are not pulses; they stay in the
+        sequence, its evaluation and :meth:`segments`.
         """
         return [{"start": s, "end": e, "amplitude": float(np.mean(v)), "kind": k}
-                for s, e, k, v in self.segments() if k != OFF]
+                for s, e, k, v in self.segments() if k in (BANG, COMPENSATION)]
 
     def count(self, kind=None):
         """Number of segments, or of segments of one ``kind``."""
@@ -142,14 +149,16 @@ class PulseSequence:
 
     # ---- conversions --------------------------------------------------------
     @classmethod
-    def from_samples(cls, time, values, umin, umax, rtol=1e-4):
+    def from_samples(cls, time, values, umin, umax, rtol=1e-4, stops=None):
         """Group LP samples into bang, off and compensation segments.
 
         Samples within ``rtol * max(|umin|, |umax|)`` of a bound are bang, of
         zero off, others compensation.  A single sample between two different
         bang/off levels is a switch that fell between samples: it is replaced
         by the two levels, switching at the time that keeps the sample's
-        impulse (so the input's integral is unchanged).
+        impulse (so the input's integral is unchanged).  A single such sample
+        between two off segments in which the body comes to rest (``stops``)
+        is a ``'transition'`` piece (it keeps its value).
 
         Parameters
         ----------
@@ -157,6 +166,9 @@ class PulseSequence:
         values : array_like, shape (N,)
         umin, umax : float
         rtol : float
+        stops : array_like of bool, shape (N,), optional
+            Intervals at whose end the frictional body comes to rest (the
+            arrival intervals of :func:`ctrlfric.stuck_intervals`).
 
         Returns
         -------
@@ -216,6 +228,10 @@ class PulseSequence:
                 frac = min(max((u[first] - b) / (a - b), 0.0), 1.0)
                 bps[-1] = t[first] + frac * (t[first + 1] - t[first])  # the switch time
                 continue
+            if first == last and prev == nxt == "off" and stops is not None \
+                    and bool(np.asarray(stops)[first]):
+                add(t[first + 1], float(u[first]), TRANSITION)
+                continue
             for k in range(first, last + 1):
                 add(t[k + 1], float(u[k]), COMPENSATION)
         # merge neighbours of equal kind and amplitude created by the splits
@@ -232,6 +248,35 @@ class PulseSequence:
                 out_k.append(kinds[j])
                 out_b.append(bps[j + 1])
         return cls(out_b, out_a, out_k)
+
+    def without_transitions(self):
+        """The pulse structure: transition pieces turned off and merged with their neighbours.
+
+        A transition piece is where the sampled LP places the instant at which
+        the body comes to rest on its grid; it shrinks with the sample
+        interval.  The structure (the paper's switch times, as in Figure 10)
+        leaves it out.  This is a description: the verified input is the
+        sequence itself.
+
+        Examples
+        --------
+        >>> import ctrlfric as cf
+        >>> p = cf.PulseSequence([0, 1, 2, 2.1, 3, 4], [5, 0, 1, 0, 5],
+        ...                      ["bang", "off", "transition", "off", "bang"])
+        >>> p.without_transitions().switch_times
+        array([1., 3.])
+        """
+        amps = [0.0 if k == TRANSITION else a for a, k in zip(self.amplitudes, self.kinds)]
+        kinds = [OFF if k == TRANSITION else k for k in self.kinds]
+        bps, out_a, out_k = [self.breakpoints[0]], [], []
+        for a, k, end in zip(amps, kinds, self.breakpoints[1:]):
+            if out_k and k == OFF and out_k[-1] == OFF:
+                bps[-1] = end
+            else:
+                out_a.append(a)
+                out_k.append(k)
+                bps.append(end)
+        return PulseSequence(bps, out_a, out_k)
 
     def to_dict(self):
         """JSON-ready dict (see :meth:`from_dict`)."""

@@ -35,7 +35,7 @@ from scipy.linalg import expm
 from scipy.optimize import OptimizeResult, least_squares
 
 from .exceptions import CtrlfricError
-from .pulses import BANG, COMPENSATION, OFF, PulseSequence
+from .pulses import BANG, COMPENSATION, OFF, TRANSITION, PulseSequence
 from .simulate import simulate_friction
 
 __all__ = ["refine", "RefinedDesign"]
@@ -119,7 +119,8 @@ def _structure(result):
             if abs(mean - level) > 1e-3 * span:
                 level = mean
             levels, frac = np.array([level]), np.array([1.0])
-        elif kind == OFF:
+        elif kind in (OFF, TRANSITION):  # a transition sliver is the sampled stop instant
+            kind = OFF
             levels, frac = np.array([0.0]), np.array([1.0])
         else:
             levels = np.asarray(values, float)

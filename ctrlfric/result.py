@@ -86,7 +86,7 @@ class DesignResult(OptimizeResult):
         res.residual_energy = ver["residual_energy"]
         res.nonlinear_response = ver["response"]
         res.pulses = PulseSequence.from_samples(res.time, res.inputs_equivalent, res.umin,
-                                                res.umax)
+                                                res.umax, stops=res.get("arriving"))
         res.switch_times = res.pulses.switch_times
         res.success = bool(ver["passed"])
         res.status = 0 if res.success else 1
@@ -94,9 +94,7 @@ class DesignResult(OptimizeResult):
             res.message = "design verified"
         else:
             res.message = ("design failed its independent verification: "
-                           f"linear error {ver['linear_error']:.2e}, nonlinear position "
-                           f"error {ver['nonlinear_position_error']:.2e}, residual energy "
-                           f"ratio {ver['residual_energy_ratio']}")
+                           + "; ".join(ver["failures"]))
             warnings.warn(res.message, VerificationWarning, stacklevel=3)
         return res
 

@@ -98,7 +98,13 @@ class _Counter:
 
     def __call__(self, tf, N):
         self._spend()
-        sol = self.lp.solve(tf, N, derivative=True)
+        try:
+            sol = self.lp.solve(tf, N, derivative=True)
+        except SolverError:  # the interior-point method stalled: dual simplex instead
+            if self.lp.solver == "highs":
+                raise
+            self._spend()
+            sol = self.lp.solve(tf, N, derivative=True, solver="highs")
         self.history.append((N, tf, sol.phi))
         root = np.sqrt(abs(sol.phi))
         g = np.sign(sol.phi) * root - 1.0
@@ -108,11 +114,25 @@ class _Counter:
         return _Point(tf, float(g), slope, sol)
 
     def exact(self, tf, N):
-        """The exact LP's solution at ``tf``, or the error that rejected it."""
+        """The exact LP's solution at ``tf``, or the error that rejected it.
+
+        A numerical failure of the interior-point solver is retried once with
+        HiGHS (dual simplex) before it counts as a miss.
+        """
         self._spend()
         try:
             sol = self.lp.solve(tf, N, exact=True)
-        except (InfeasibleError, SolverError) as err:  # marginal so close to the minimum
+        except SolverError as err:
+            if self.lp.solver == "highs" or self.count >= self.budget:
+                self.history.append((N, tf, None))
+                return err
+            self._spend()
+            try:
+                sol = self.lp.solve(tf, N, exact=True, solver="highs")
+            except (InfeasibleError, SolverError) as err2:
+                self.history.append((N, tf, None))
+                return err2
+        except InfeasibleError as err:  # marginal so close to the minimum
             self.history.append((N, tf, None))
             return err
         self.history.append((N, tf, sol.phi))
@@ -209,12 +229,15 @@ def _certified_root(g, N, start, rtol, tf_max):
         if lo is not None and lo.tf + widest >= est + margin:
             # the root is pinned just above lo: the exact LP at hi gives the design
             hi = min(est + max(margin, HI_OFFSET * rtol * est), lo.tf + widest)
+            misses = []
             for attempt in range(MAX_EXACT_RETRIES + 1):
                 solution = g.exact(hi * (1 + rtol) ** attempt, N)
                 if not isinstance(solution, Exception):
                     return lo.tf, solution.tf, solution
-            raise type(solution)(f"the exact LP failed just above the minimum time "
-                                 f"{hi:.6g} s (N = {N}): {solution}")
+                misses.append((hi * (1 + rtol) ** attempt, solution))
+            # the reach value misled the search (its elastic penalty is too weak for
+            # this plant's scaling): close the bracket with exact LPs alone
+            return _exact_bracket(g, N, lo.tf, misses, rtol, tf_max)
         if bracket.closed:
             shrink.append(bracket.width())
         # aim into the window of lo points that let the exact LP follow
@@ -231,6 +254,62 @@ def _certified_root(g, N, start, rtol, tf_max):
                                   "check that initial_state and final_state differ")
         previous, x = p, est
     raise InfeasibleError(f"could not bracket the minimum time near {x:.6g} s (N = {N})")
+
+
+#: growth of the step above the last miss while no exact LP has succeeded
+EXACT_GROWTH = 4.0
+
+
+def _exact_bracket(g, N, lower, misses, rtol, tf_max):
+    """Bracket the minimum time with exact LPs only (the fallback of the search).
+
+    ``misses`` are ``(t_f, error)`` of exact LPs that failed; an
+    :class:`InfeasibleError` with a slack is evidence that the target is out
+    of reach there (a solver failure is not).  Steps grow geometrically above
+    the last miss (secant on the slack when two misses have one) until an
+    exact LP succeeds, then bisection closes the bracket to ``rtol``.
+    Returns ``(lo, hi, exact_solution)``.
+    """
+    lo = lower
+    slacks = []
+    for t, err in misses:
+        if isinstance(err, InfeasibleError) and getattr(err, "slack", None) is not None:
+            lo = max(lo, t)
+            slacks.append((t, err.slack))
+    top = max(t for t, _ in misses)
+    step = max(10 * rtol, 1e-6)
+    hi = None
+    last = misses[-1][1]
+    while hi is None:
+        est = top * (1 + step)
+        if len(slacks) >= 2:
+            (t1, s1), (t2, s2) = slacks[-2:]
+            if s1 > s2 > 0 and t2 > t1:  # a convex decreasing slack: the secant undershoots
+                root = t2 + s2 * (t2 - t1) / (s1 - s2)
+                est = min(est, max(root * (1 + 0.5 * rtol), t2 * (1 + rtol)))
+        if est > tf_max:
+            raise InfeasibleError(
+                f"the target cannot be reached with t_f up to {tf_max:.4g} s (N = {N}): "
+                f"{g.count} LPs tried, the exact LP missed at every t_f from {misses[0][0]:.6g} "
+                f"to {top:.6g} s (last: {last}); raise num_samples or the input bounds")
+        sol = g.exact(est, N)
+        if isinstance(sol, Exception):
+            last = sol
+            top = est
+            if isinstance(sol, InfeasibleError) and getattr(sol, "slack", None) is not None:
+                lo = max(lo, est)
+                slacks.append((est, sol.slack))
+            step *= EXACT_GROWTH
+        else:
+            hi = sol
+    while (hi.tf - lo) > 0.95 * rtol * hi.tf:
+        mid = 0.5 * (lo + hi.tf)
+        sol = g.exact(mid, N)
+        if isinstance(sol, Exception):
+            lo = mid
+        else:
+            hi = sol
+    return lo, hi.tf, hi
 
 
 def sample_ladder(num_samples, coarse_samples):
@@ -250,7 +329,7 @@ def sample_ladder(num_samples, coarse_samples):
 
 
 def minimum_time(lp, num_samples, guess, *, rtol=1e-7, coarse_samples=48,
-                 max_lp_solves=80, tf_max_factor=100.0):
+                 max_lp_solves=80, tf_max=None, coarse=True):
     """Smallest final time at which the sampled LP reaches the final state.
 
     Parameters
@@ -267,8 +346,12 @@ def minimum_time(lp, num_samples, guess, *, rtol=1e-7, coarse_samples=48,
         larger).
     max_lp_solves : int
         Budget of LP solves.
-    tf_max_factor : float
-        The search gives up above ``tf_max_factor * guess``.
+    tf_max : float, optional
+        The search gives up above this final time (default ``100 guess``).
+    coarse : bool
+        Run the coarse (and intermediate) grids first; False starts at
+        ``num_samples`` from ``guess`` (a search again after cuts were
+        added, from the previous minimum).
 
     Returns
     -------
@@ -277,7 +360,8 @@ def minimum_time(lp, num_samples, guess, *, rtol=1e-7, coarse_samples=48,
     Raises
     ------
     InfeasibleError
-        No final time up to ``tf_max_factor * guess`` reaches the target.
+        No final time up to ``tf_max`` reaches the target, or the budget
+        of LPs ran out.
 
     Examples
     --------
@@ -291,8 +375,8 @@ def minimum_time(lp, num_samples, guess, *, rtol=1e-7, coarse_samples=48,
     (4.218, True)
     """
     g = _Counter(lp, max_lp_solves)
-    tf_max = tf_max_factor * guess
-    *levels, final = sample_ladder(num_samples, coarse_samples)
+    tf_max = 100.0 * guess if tf_max is None else tf_max
+    *levels, final = sample_ladder(num_samples, coarse_samples) if coarse else [num_samples]
     start = guess
     for N, step_tol in zip(levels, LEVEL_STEP_TOL):
         start = _estimate_root(g, N, start, step_tol, tf_max)

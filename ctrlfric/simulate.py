@@ -112,6 +112,19 @@ class _Modes:
             return self.fs - abs(self.applied(x, u))
         return mode * x[self.vel]
 
+    def rate(self, mode, x, u):
+        """Time derivative of the smooth quantity behind :meth:`monitor`.
+
+        Sliding: the acceleration of the frictional body; stuck: the rate of
+        change of the force on it.  A sign change between two sub-steps
+        brackets an extremum, where the monitor may touch zero and recover
+        within the sub-step (a stick event that a sign test would miss).
+        """
+        xdot = self.matrix(mode) @ x + self.drift(mode, u)
+        if mode == STUCK:
+            return self.A[self.vel] @ xdot / self.gain
+        return xdot[self.vel]
+
 
 class _ExactFlow:
     """Exact affine flows x(t) = Phi(t) x + Gamma(t) b per mode, cached by step."""
@@ -150,24 +163,40 @@ class _ExactFlow:
             xb = Phi @ xa + Gam @ b
             tb = ta + h
             gb = m.monitor(mode, xb, u)
+
+            def at(tau, xa=xa):
+                P, G = self.propagator(mode, tau) if tau > 0 else (np.eye(self.nx), 0 * Gam)
+                return P @ xa + G @ b
+
+            def g(tau):
+                return m.monitor(mode, at(tau), u)
+
+            end = h  # search interval of the crossing
+            if detect and ga > 0 and gb > 0:
+                # both ends inside the mode: an interior extremum may still touch zero
+                ra, rb = m.rate(mode, xa, u), m.rate(mode, xb, u)
+                if ra * rb < 0:
+                    star = brentq(lambda tau: m.rate(mode, at(tau), u), 0.0, h,
+                                  xtol=1e-15 * max(h, 1e-300), rtol=1e-15)
+                    self.cache.pop((mode, star), None)
+                    if g(star) <= 0:
+                        gb, end = g(star), star
             if detect and (gb < 0 or (gb == 0 and ga > 0)):
-                def g(tau, xa=xa):
-                    P, G = self.propagator(mode, tau) if tau > 0 else (np.eye(self.nx), 0 * Gam)
-                    return m.monitor(mode, P @ xa + G @ b, u)
                 if ga > 0:
-                    tau = brentq(g, 0.0, h, xtol=1e-15 * max(h, 1e-300), rtol=1e-15)
+                    tau = brentq(g, 0.0, end, xtol=1e-15 * max(h, 1e-300), rtol=1e-15)
                 else:  # started on the boundary: find where the state leaves and returns
                     taus = h * np.arange(1, 17) / 16
                     vals = [g(t) for t in taus]
+                    for t in taus:
+                        self.cache.pop((mode, t), None)
                     first = next((i for i, v in enumerate(vals) if v > 0), None)
                     if first is None:
                         tau = 0.0  # the mode cannot even start
                     else:
                         back = next(i for i in range(first + 1, 16) if vals[i] <= 0)
                         tau = brentq(g, taus[first], taus[back], xtol=1e-15 * h, rtol=1e-15)
-                P, G = self.propagator(mode, tau) if tau > 0 else (np.eye(self.nx), 0 * Gam)
+                xe = at(tau)
                 self.cache.pop((mode, tau), None)
-                xe = P @ xa + G @ b
                 ts.append(ta + tau)
                 xs.append(xe)
                 return ta + tau, xe, ts, xs

@@ -1,0 +1,221 @@
+"""The frictional velocity between samples, and the cut rows that keep it valid.
+
+Eq. (10) keeps the frictional velocity at least ``eps`` *at the samples*.  The
+constant-Coulomb model of Eq. (4) needs more: the body must not slide
+backwards *between* samples, and wherever it starts again after sticking, the
+force on it must exceed the static friction (Eq. 11 at every breakaway, not
+only the first).  Both are linear in the LP's variables for a fixed interval:
+
+* inside interval ``k`` the velocity at ``t_k + tau``, kept at least the
+  floor ``eps`` of Eq. (10), is
+  ``v = c(tau) . x_k + g(tau) (u_k - f_c)`` with ``c(tau) = e_v^T e^{A tau}``
+  and ``g(tau) = e_v^T int_0^tau e^{A s} B ds`` (exact for the ZOH input);
+* the force on a stuck body at sample ``k`` is ``u_k + A[v] . x_k / b_v``
+  (Eq. 3).
+
+Adding every such row at every sub-sample point would make the LP several
+times larger.  Instead, :func:`find_cuts` checks a solution on a sub-sample
+grid fine enough to resolve the plant's fastest mode and returns the rows that
+it violates; the design adds them and searches the minimum time again (cuts
+only remove inputs, so the previous infeasible ``t_f`` stays a lower bound).
+On the paper's cases no cut is needed and the check costs about a
+millisecond.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.linalg import expm
+
+__all__ = ["IntersampleGrid", "CutSet", "find_cuts", "fastest_period"]
+
+#: sub-sample points per period of the fastest mode
+POINTS_PER_PERIOD = 16
+#: fewest and most sub-sample points per interval
+MIN_POINTS, MAX_POINTS = 16, 256
+#: in a stuck interval the LP's velocity may dip to -STUCK_DIP * stuck_tolerance between
+#: samples (the input is constant while the spring force changes, a dip that grows as
+#: dt^2); the nonlinear body is held still there, and a deeper dip is cut
+STUCK_DIP = 10.0
+
+
+def fastest_period(A):
+    """Shortest natural period of ``A`` (inf when it has no oscillatory or fast mode).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> round(fastest_period(np.array([[0.0, 1.0], [-4.0, 0.0]])), 6)  # w = 2 rad/s
+    3.141593
+    """
+    eig = np.abs(np.linalg.eigvals(np.asarray(A, float)))
+    wmax = float(eig.max()) if eig.size else 0.0
+    return 2 * np.pi / wmax if wmax > 0 else np.inf
+
+
+def points_per_interval(dt, period):
+    """Sub-sample points that resolve ``period`` on an interval ``dt`` (and whether capped)."""
+    want = MIN_POINTS if not np.isfinite(period) else int(np.ceil(POINTS_PER_PERIOD * dt / period))
+    return int(min(max(want, MIN_POINTS), MAX_POINTS)), want > MAX_POINTS
+
+
+class IntersampleGrid:
+    """Velocity rows ``c(tau)``, ``g(tau)`` at the fractions ``j / M`` of an interval.
+
+    Parameters
+    ----------
+    A, B : ndarray
+        Continuous-time plant (``B`` of shape ``(n,)``).
+    velocity_index : int
+        Row of the frictional velocity.
+    """
+
+    def __init__(self, A, B, velocity_index):
+        self.A, self.B = np.asarray(A, float), np.asarray(B, float)
+        self.vel = int(velocity_index)
+        self.period = fastest_period(self.A)
+        self._cache = {}
+
+    def rows(self, dt, points):
+        """``(c, g)`` of shape ``(points - 1, n)`` and ``(points - 1,)``: interior fractions."""
+        key = (float(dt), int(points))
+        hit = self._cache.get(key)
+        if hit is None:
+            n = self.B.size
+            aug = np.zeros((n + 1, n + 1))
+            aug[:n, :n] = self.A
+            aug[:n, n] = self.B
+            step = expm(aug * (dt / points))
+            c = np.empty((points - 1, n))
+            g = np.empty(points - 1)
+            E = step.copy()
+            for j in range(points - 1):
+                c[j], g[j] = E[self.vel, :n], E[self.vel, n]
+                E = E @ step
+            hit = (c, g)
+            if len(self._cache) > 64:
+                self._cache.clear()
+            self._cache[key] = hit
+        return hit
+
+    def row_at(self, dt, fraction):
+        """``(c, g)`` at ``tau = fraction dt`` (one matrix exponential, cached)."""
+        key = (float(dt), float(fraction))
+        hit = self._cache.get(key)
+        if hit is None:
+            n = self.B.size
+            aug = np.zeros((n + 1, n + 1))
+            aug[:n, :n] = self.A
+            aug[:n, n] = self.B
+            E = expm(aug * (dt * fraction))
+            hit = (E[self.vel, :n], E[self.vel, n])
+            if len(self._cache) > 4096:
+                self._cache.clear()
+            self._cache[key] = hit
+        return hit
+
+    def minima(self, states, inputs, bias, dt, points):
+        """Smallest velocity of every interval and where it is (fraction of ``dt``).
+
+        The grid minimum (samples included) is refined by the vertex of the
+        parabola through it and its neighbours, evaluated exactly where it
+        lies lower: a narrow dip between grid points is found too.
+        """
+        inner = self.velocities(states, inputs, bias, dt, points)
+        v = states[self.vel]
+        V = np.vstack([v[:-1], inner, v[1:]])  # fractions j / points, j = 0..points
+        N = V.shape[1]
+        j = np.argmin(V, axis=0)
+        lo, hi = np.clip(j - 1, 0, points), np.clip(j + 1, 0, points)
+        cols = np.arange(N)
+        va, vb, vc = V[lo, cols], V[j, cols], V[hi, cols]
+        d2 = va - 2 * vb + vc
+        inside = (lo < j) & (j < hi) & (d2 > 0)
+        shift = np.where(inside, 0.5 * (va - vc) / np.where(inside, d2, 1.0), 0.0)
+        frac = (j + shift) / points
+        best = V[j, cols].copy()
+        guess = vb - 0.125 * (vc - va) ** 2 / np.where(inside, d2, 1.0)
+        for k in np.flatnonzero(inside & (guess < best)):
+            c, g = self.row_at(dt, frac[k])
+            best[k] = min(best[k], c @ states[:, k] + g * (inputs[k] - bias))
+        return best, np.where(inside, frac, j / points)
+
+    def velocities(self, states, inputs, bias, dt, points):
+        """Velocity at the interior points of every interval, shape ``(points - 1, N)``."""
+        c, g = self.rows(dt, points)
+        return c @ states[:, :-1] + g[:, None] * (np.asarray(inputs) - bias)[None, :]
+
+
+@dataclass
+class CutSet:
+    """Cut rows of one sample count: velocity points and breakaway samples.
+
+    Attributes
+    ----------
+    points : int
+        Sub-sample points per interval (fractions ``j / points``).
+    velocity : set of (int, float)
+        ``(k, f)``: velocity at ``t_k + f dt`` kept ``>= eps``.
+    breakaway : set of int
+        Samples ``k`` at which the body leaves stiction: the force on it is
+        kept ``>= f_s`` plus the breakaway margin.
+    """
+
+    points: int
+    velocity: set = field(default_factory=set)
+    breakaway: set = field(default_factory=set)
+
+    def __len__(self):
+        return len(self.velocity) + len(self.breakaway)
+
+
+def find_cuts(lp, solution, stuck_tolerance):
+    """Rows that ``solution`` violates: intersample velocity and breakaway.
+
+    Parameters
+    ----------
+    lp : RestToRestLP
+        The LP that gave ``solution`` (its plant, friction and scales).
+    solution : SampledSolution
+    stuck_tolerance : float
+        Velocity above the floor below which the body counts as stuck (the
+        rule of :func:`ctrlfric.stuck_intervals`), physical units.
+
+    Returns
+    -------
+    velocity : list of (int, float)
+        ``(k, f)`` (interval, fraction of ``dt``) of the slowest point of each violating interval: a
+        sliding interval violates where the velocity falls below half the
+        floor ``eps`` of Eq. (10) (a sliding body that touches zero can be
+        caught by static friction); in a stuck interval the nonlinear body
+        is held still and the LP's body only creeps, so only a dip below
+        ``-STUCK_DIP * stuck_tolerance`` counts.  The cut keeps ``v >= eps`` there.
+    breakaway : list of int
+        Samples where the body leaves stiction with a force below ``f_s``.
+    """
+    if not lp.frictional:
+        return [], []
+    N = solution.num_samples
+    dt = solution.tf / N
+    cuts = lp.cut_set(N, dt)
+    x = solution.states
+    u = solution.inputs
+    v = x[lp.plant.velocity_index]
+    low = v <= lp.velocity_floor + stuck_tolerance
+    stuck = low[:-1] & low[1:]  # held by static friction in the equivalent input
+    least_v, where = lp.intersample.minima(x, u, lp.coulomb, dt, cuts.points)
+    # a sliding body must not even touch zero (at v = 0 static friction may hold it): it
+    # keeps half the floor eps of Eq. (10) between samples, the cut row restores eps; a
+    # held body only creeps in the LP (the nonlinear body is still), so there only a dip
+    # beyond the stuck tolerance matters
+    least = np.where(stuck, -STUCK_DIP * stuck_tolerance, 0.5 * lp.velocity_floor)
+    bad = np.flatnonzero((least_v < least) & (where > 0) & (where < 1))
+    velocity = [(int(k), round(float(where[k]), 9)) for k in bad]
+    velocity = [c for c in velocity if c not in cuts.velocity]
+    # the body leaves stiction at k (stuck on k - 1, sliding on k): Eq. (11) again
+    force = lp.plant.applied_force(x[:, :-1], u)
+    need = lp.static + lp.breakaway_margin * lp.input_scale
+    leaving = np.flatnonzero(stuck[:-1] & ~stuck[1:] & ~low[2:]) + 1
+    breakaway = [int(k) for k in leaving
+                 if force[k] < need * (1 - 1e-9) and int(k) not in cuts.breakaway]
+    return velocity, breakaway
