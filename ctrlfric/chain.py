@@ -71,7 +71,11 @@ class MassSpringChain:
     """
 
     def __init__(self, masses, springs, dampers=0.0, actuated=0):
-        masses = np.asarray(finite_array(masses, "masses", error=ModelError), dtype=float).ravel()
+        masses = np.asarray(finite_array(masses, "masses", error=ModelError), dtype=float)
+        if masses.ndim > 1:
+            raise ModelError(f"masses must be a flat list of masses in kg, got an array of "
+                             f"shape {masses.shape}")
+        masses = masses.ravel()
         if masses.size < 1:
             raise ModelError("masses must contain at least one mass")
         if np.any(masses <= 0):

@@ -5,11 +5,11 @@ Run ``ctrlfric --help`` (or ``python -m ctrlfric --help``).
 
 import argparse
 import json
-
-import numpy as np
-
+import re
 import sys
 import warnings
+
+import numpy as np
 
 __all__ = ["main"]
 
@@ -25,10 +25,28 @@ def _chain_args(p):
                    help="mass pushed by the input and subject to friction, 1-based (default 1)")
 
 
+#: negative numbers in any notation (``-1``, ``-.5``, ``-1e-3``) are values, not options
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
+
+#: exit codes
+EXIT_BAD_INPUT, EXIT_NOT_VERIFIED, EXIT_INFEASIBLE, EXIT_SOLVER = 2, 3, 4, 5
+
+
+def _numbers_as_values(parser):
+    parser._negative_number_matcher = _NEGATIVE_NUMBER
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for sub in action.choices.values():
+                _numbers_as_values(sub)
+    return parser
+
+
 def _parser():
     parser = argparse.ArgumentParser(
         prog="ctrlfric",
-        description="Friction-aware minimum-time rest-to-rest inputs for spring-mass chains.")
+        description="Friction-aware minimum-time rest-to-rest inputs for spring-mass chains.",
+        epilog="exit codes: 0 verified, 2 bad input, 3 a design failed its verification, "
+               "4 no solution (infeasible), 5 the LP solver failed")
     sub = parser.add_subparsers(dest="command", required=True)
     d = sub.add_parser("design", help="design one rest-to-rest manoeuvre")
     _chain_args(d)
@@ -68,7 +86,7 @@ def _parser():
     p = sub.add_parser("paper", help="reproduce the designs of the paper's Figures 3-9")
     p.add_argument("--out", default=None, help="folder for the PNG figures")
     p.add_argument("--samples", type=int, default=400)
-    return parser
+    return _numbers_as_values(parser)
 
 
 def _chain(args):
@@ -103,23 +121,25 @@ def _design(args, out):
                                   desensitize=args.desensitize, sensitivity_order=args.order)
     data = res.to_dict()
     refined = None
-    if res.get("robust") is None:
+    if res.get("robust") is None and res.success:
         refined = res.refine()
         data["refined"] = {"switch_times": refined.switch_times.tolist(), "tf": refined.tf,
                            "residual": refined.residual, "method": refined.method,
-                           "success": refined.success}
+                           "success": refined.success, "reason": refined.message}
     else:
         data["refined"] = None
     if args.json:
         out.write(json.dumps(data) + "\n")
     else:
         out.write(res.summary() + "\n\n" + res.pulses.table() + "\n")
-        if refined is not None:
+        if refined is not None and refined.success:
             out.write(f"\nexact switch times ({refined.method}): "
                       + ", ".join(f"{t:.6f}" for t in refined.switch_times)
                       + f"\nexact t_f = {refined.tf:.6f} s, residual {refined.residual:.1e}, "
                       f"residual energy {refined.residual_energy:.2e} J\n")
-    return 0 if res.success else 3
+        elif refined is not None:
+            out.write(f"\nrefinement failed: {refined.message}\n")
+    return 0 if res.success else EXIT_NOT_VERIFIED
 
 
 def _baseline(args, out):
@@ -152,7 +172,7 @@ def _map(args, out):
         fig = m.plot()
         fig.savefig(args.out, dpi=90)
         out.write(f"wrote {args.out}\n")
-    return 0 if m.success.all() else 3
+    return 0 if m.success.all() else EXIT_NOT_VERIFIED
 
 
 def _paper(args, out):
@@ -188,7 +208,7 @@ def _paper(args, out):
             f.savefig(os.path.join(args.out, f"{name}_{'pos' if positive else 'bip'}.png"),
                       dpi=90)
             plt.close(f)
-    return 0 if ok else 3
+    return 0 if ok else EXIT_NOT_VERIFIED
 
 
 def main(argv=None, out=None):
@@ -204,6 +224,8 @@ def main(argv=None, out=None):
     >>> round(json.loads(buf.getvalue())['tf'], 1)
     4.2
     """
+    from .exceptions import CtrlfricError, InfeasibleError, SolverError
+
     out = out or sys.stdout
     args = _parser().parse_args(argv)
     try:
@@ -214,10 +236,16 @@ def main(argv=None, out=None):
         if args.command == "map":
             return _map(args, out)
         return _paper(args, out)
-    except ValueError as err:  # ctrlfric errors subclass ValueError
+    except (CtrlfricError, TypeError) as err:
         msg = str(err).splitlines()[0] if str(err) else type(err).__name__
+        if isinstance(err, SolverError):
+            sys.stderr.write(f"ctrlfric: solver failure: {msg}\n")
+            return EXIT_SOLVER
+        if isinstance(err, InfeasibleError):
+            sys.stderr.write(f"ctrlfric: no solution: {msg}\n")
+            return EXIT_INFEASIBLE
         sys.stderr.write(f"ctrlfric: error: {msg}\n")
-        return 2
+        return EXIT_BAD_INPUT
 
 
 def entry_point():

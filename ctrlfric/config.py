@@ -16,6 +16,7 @@ Examples
 """
 
 import contextlib
+import contextvars
 
 __all__ = ["defaults", "reset_defaults", "use"]
 
@@ -30,6 +31,7 @@ _BUILTIN = {
     "design.exact_solver_tol": 1e-12,  # the same for the LP that gives the design
     "design.coarse_samples": 48,  # samples of the coarse pre-search
     "design.max_lp_solves": 80,
+    "design.max_lp_bytes": 4 * 2**30,  # refuse LPs whose estimated solver memory is larger
     # equivalent control (Eq. 15)
     "equivalent.stuck_tolerance": 1e-4,  # stuck if v <= eps + tol * d / t_f
     "equivalent.hold_margin": 1e-3,  # switch off only if |spring| <= (1 - margin) f_s
@@ -43,7 +45,23 @@ _BUILTIN = {
     "verify.velocity_rtol": 1e-8,  # negative velocity between samples / (L / t_f)
 }
 
-defaults = dict(_BUILTIN)
+_overrides = contextvars.ContextVar("ctrlfric_config_overrides", default=None)
+
+
+class _Defaults(dict):
+    """The defaults dictionary; :func:`use` overrides show through in their context only."""
+
+    def __getitem__(self, name):
+        over = _overrides.get()
+        if over is not None and name in over:
+            return over[name]
+        return super().__getitem__(name)
+
+    def get(self, name, default=None):
+        return self[name] if name in self else default
+
+
+defaults = _Defaults(_BUILTIN)
 
 
 def reset_defaults():
@@ -57,13 +75,18 @@ def reset_defaults():
     >>> cf.config.defaults['design.num_samples']
     400
     """
-    defaults.clear()
-    defaults.update(_BUILTIN)
+    dict.clear(defaults)
+    dict.update(defaults, _BUILTIN)
 
 
 @contextlib.contextmanager
 def use(**overrides):
     """Temporarily override defaults inside a ``with`` block.
+
+    The overrides belong to the calling thread (more precisely, to its
+    :mod:`contextvars` context): designs running at the same time in other
+    threads, each inside its own ``use`` block or none, do not see them.
+    Assigning into :data:`defaults` changes the defaults for every thread.
 
     Parameters
     ----------
@@ -76,6 +99,8 @@ def use(**overrides):
     >>> with cf.config.use(**{'design.solver': 'highs'}):
     ...     cf.config.defaults['design.solver']
     'highs'
+    >>> cf.config.defaults['design.solver']
+    'clarabel'
     """
     unknown = set(overrides) - set(_BUILTIN)
     if unknown:
@@ -83,13 +108,13 @@ def use(**overrides):
 
         raise CtrlfricError(f"unknown ctrlfric default(s) {sorted(unknown)}; "
                             f"known keys are {sorted(_BUILTIN)}")
-    saved = dict(defaults)
-    defaults.update(overrides)
+    merged = dict(_overrides.get() or {})
+    merged.update(overrides)
+    token = _overrides.set(merged)
     try:
         yield
     finally:
-        defaults.clear()
-        defaults.update(saved)
+        _overrides.reset(token)
 
 
 def get(name, value=None):

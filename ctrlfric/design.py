@@ -17,7 +17,7 @@ from .result import DesignResult
 from .robust import RangeRobustness, multi_model
 from .search import minimum_time
 from .sensitivity import augment_sensitivity
-from .validation import finite_scalar, sample_count, state_vector
+from .validation import finite_scalar, flag, parameter_names, sample_count, state_vector
 from .verify import verify_input
 
 __all__ = ["design_rest_to_rest", "rigid_translation"]
@@ -70,6 +70,29 @@ def _friction(friction):
     if not isinstance(friction, Friction):
         raise ModelError(f"friction must be a ctrlfric.Friction or None, got {friction!r}")
     return None if friction.is_zero else friction
+
+
+def _alias(value, alias, name, alias_name, default=None):
+    """One keyword under two names (python-control's ``x0`` / ``initial_state``)."""
+    if alias is None:
+        return value
+    if value is not None and not (default is not None and np.isscalar(value)
+                                  and value == default):
+        raise TypeError(f"give {name} or its alias {alias_name}, not both")
+    return alias
+
+
+def _check_size(lp, N):
+    """Refuse an LP that would not fit in memory (estimate of the solver's KKT system)."""
+    nv = lp.tracked.size
+    nnz = N * (nv * nv + 3 * nv + 4) + N * lp.condensed.size
+    need = 8 * 3 * (nnz + N * (2 * nv + 2) ** 2)  # matrix, factor fill-in, copies
+    limit = get("design.max_lp_bytes")
+    if need > limit:
+        most = int(N * limit / need)
+        raise CtrlfricError(f"num_samples = {N} needs about {need / 2**30:.1f} GiB for the LP "
+                            f"(limit {limit / 2**30:.1f} GiB, ctrlfric.config "
+                            f"'design.max_lp_bytes'); use num_samples <= {most}")
 
 
 def _rigid_time(plant, length, umin, umax, coulomb):
@@ -235,10 +258,8 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     >>> round(res.tf, 2), len(res.switch_times)
     (4.22, 3)
     """
-    if xf is not None:
-        final_state = xf
-    if x0 is not None:
-        initial_state = x0
+    final_state = _alias(final_state, xf, "final_state", "xf")
+    initial_state = _alias(initial_state, x0, "initial_state", "x0", default=0)
     started = _time.perf_counter()
     plant = frictional_plant(sys)
     sysobj = sys.statespace() if hasattr(sys, "statespace") else sys
@@ -247,8 +268,22 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     xf_ = state_vector(final_state, plant.nstates, "final_state")
     x0_ = state_vector(initial_state, plant.nstates, "initial_state")
     N = sample_count(get("design.num_samples", num_samples))
+    positive = flag(positive, "positive")
     umin, umax = _bounds(umax, umin, positive)
     friction = _friction(friction)
+    if friction is not None and umin > 0:
+        raise CtrlfricError(f"umin = {umin:g} > 0 with friction: while the body is stuck the "
+                            "equivalent input (Eq. 15) is the LP input less f_c or zero, "
+                            "which would leave the bounds; use umin <= 0")
+    desensitize = parameter_names(desensitize)
+    rtol = finite_scalar(get("design.tf_rtol", tf_rtol), "tf_rtol", positive=True)
+    if rtol >= 0.1:
+        raise CtrlfricError(f"tf_rtol = {rtol:g} is not a small relative tolerance; "
+                            "use for instance 1e-7")
+    eps = finite_scalar(get("design.velocity_epsilon", velocity_epsilon), "velocity_epsilon",
+                        positive=True)
+    margin = finite_scalar(get("design.breakaway_margin", breakaway_margin),
+                           "breakaway_margin", nonnegative=True)
     solver = get("design.solver", solver)
     if solver not in SOLVERS:
         raise SolverError(f"unknown LP solver {solver!r}; choose one of {SOLVERS}")
@@ -304,11 +339,10 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     lp = RestToRestLP(lp_plant, x0_lp, xf_lp, lo, hi, **extra,
                       coulomb=coulomb if friction else None,
                       static=friction.static if friction else None, time_scale=T,
-                      velocity_epsilon=get("design.velocity_epsilon", velocity_epsilon),
-                      breakaway_margin=get("design.breakaway_margin", breakaway_margin),
+                      velocity_epsilon=eps, breakaway_margin=margin,
                       solver=solver, tol=get("design.solver_tol"),
                       exact_tol=get("design.exact_solver_tol"))
-    rtol = get("design.tf_rtol", tf_rtol)
+    _check_size(lp, N)
     stuck_tolerance = get("equivalent.stuck_tolerance") * length / T
     search, lp_solves, cut_rounds = _search_with_cuts(
         lp, N, T, stuck_tolerance, rtol, get("design.coarse_samples"),

@@ -190,8 +190,12 @@ def solve_lp(lp, solver="clarabel", tol=1e-9, polish=True, cache=None):
     SolverError
         Unknown solver name.
     """
-    if solver == "clarabel":
-        return _solve_clarabel(lp, tol, polish, cache)
-    if solver == "highs":
+    if solver not in SOLVERS:
+        raise SolverError(f"unknown LP solver {solver!r}; choose one of {SOLVERS}")
+    try:
+        if solver == "clarabel":
+            return _solve_clarabel(lp, tol, polish, cache)
         return _solve_highs(lp, tol, polish)
-    raise SolverError(f"unknown LP solver {solver!r}; choose one of {SOLVERS}")
+    except (ValueError, RuntimeError, ArithmeticError, np.linalg.LinAlgError) as err:
+        # a solver's own exception (bad data, internal failure) becomes the package's
+        return LPOutcome("failed", None, np.nan, f"{type(err).__name__}: {err}", 0)

@@ -207,6 +207,12 @@ def frictional_plant(sys, physical_states=None):
             "models as a function of stiction, which a linear program cannot express "
             "(paper Section 2)")
     vel = int(nonzero[0])
+    n2 = nphys // 2
+    if nphys % 2 == 0 and n2 and np.allclose(A[:n2, :n2], 0) \
+            and np.allclose(A[:n2, n2:nphys], np.eye(n2)) and vel < n2:
+        raise NonCollocatedError(
+            f"the input enters the position row {vel} ({sys.state_labels[vel]}) of a plant "
+            "with states [q; qdot]; a force enters a velocity row (B[n + i] = 1 / m_i)")
     unit = np.zeros(A.shape[0])
     unit[vel] = 1.0
     pos_candidates = [i for i in range(nphys) if np.array_equal(A[i], unit) and B[i] == 0]

@@ -36,6 +36,7 @@ from scipy.optimize import OptimizeResult, least_squares
 
 from .exceptions import CtrlfricError
 from .pulses import BANG, COMPENSATION, OFF, TRANSITION, PulseSequence
+from .result import DesignResult
 from .simulate import simulate_friction
 
 __all__ = ["refine", "RefinedDesign"]
@@ -438,6 +439,9 @@ def refine(result, method="auto", *, max_iter=50, tol=1e-12, dense_points=2000):
     >>> [round(float(t), 5) for t in ref.switch_times], round(ref.tf, 5)
     ([1.00268, 2.10893, 3.21519], 4.21787)
     """
+    if not isinstance(result, DesignResult):
+        raise CtrlfricError(f"refine needs a DesignResult from cf.design_rest_to_rest, got "
+                            f"{type(result).__name__}")
     if result.get("robust") is not None:
         raise CtrlfricError("refine works on regular and desensitized designs; a range-robust "
                             "design's box conditions have no exact switch-time equations")

@@ -49,12 +49,22 @@ class RangeRobustness:
     tolerance: float = 1e-2
 
     def __post_init__(self):
-        f = tuple(float(x) for x in np.atleast_1d(self.factors))
+        if not isinstance(self.parameter, str) or not self.parameter.strip():
+            raise ModelError(f"parameter must be a chain parameter name such as 'k' or 'm2', "
+                             f"got {self.parameter!r}")
+        try:
+            f = tuple(float(x) for x in np.atleast_1d(np.asarray(self.factors, dtype=float)))
+            tol = float(self.tolerance)
+        except (TypeError, ValueError):
+            raise ModelError("factors must be numbers (multipliers such as (0.8, 1.2)) and "
+                             f"tolerance a number, got {self.factors!r}, "
+                             f"{self.tolerance!r}") from None
         if not f or any(not np.isfinite(x) or x <= 0 for x in f):
             raise ModelError("factors must be positive finite multipliers")
-        if not (np.isfinite(self.tolerance) and self.tolerance > 0):
+        if isinstance(self.tolerance, bool) or not (np.isfinite(tol) and tol > 0):
             raise ModelError("tolerance must be a positive number")
         object.__setattr__(self, "factors", f)
+        object.__setattr__(self, "tolerance", tol)
 
 
 @dataclass

@@ -60,3 +60,27 @@ def sample_count(value, name="num_samples"):
     if n < 2:
         raise CtrlfricError(f"{name} must be at least 2, got {n}")
     return n
+
+
+def flag(value, name):
+    """Return ``value`` if it is a bool (numpy bools included)."""
+    if not isinstance(value, bool | np.bool_):
+        raise CtrlfricError(f"{name} must be True or False, got {value!r}")
+    return bool(value)
+
+
+def parameter_names(value, name="desensitize"):
+    """Parameter names from a comma-separated string or a list of strings (None: none)."""
+    if value is None:
+        return None
+    if isinstance(value, str):
+        names = [p.strip() for p in value.split(",") if p.strip()]
+    elif isinstance(value, list | tuple) and all(isinstance(p, str) for p in value):
+        names = [p.strip() for p in value if p.strip()]
+    else:
+        raise CtrlfricError(f"{name} must be a parameter name such as 'k' or 'm2', or a list "
+                            f"of them, got {value!r}")
+    if not names:
+        raise CtrlfricError(f"{name} is empty; give a parameter name such as 'k' "
+                            "(every spring), 'k1', 'm2' or 'c1', or None")
+    return names
