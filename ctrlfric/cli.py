@@ -65,6 +65,10 @@ def _parser():
     d.add_argument("--order", type=int, default=1, choices=[1, 2],
                    help="sensitivity order with --desensitize (default 1)")
     d.add_argument("--solver", choices=["clarabel", "highs"], default=None)
+    d.add_argument("--refine", action=argparse.BooleanOptionalAction, default=True,
+                   help="refine the switch times in continuous time (default: on)")
+    d.add_argument("--refine-seconds", type=float, default=None, metavar="S",
+                   help="time budget of the refinement in s (default 5)")
     d.add_argument("--json", action="store_true", help="print one JSON object")
     b = sub.add_parser("baseline", help="rigid-body pulse width of Eq. 26")
     b.add_argument("--masses", type=float, nargs="+", required=True, metavar="M",
@@ -108,6 +112,7 @@ def _chain(args):
 
 def _design(args, out):
     from .design import design_rest_to_rest, rigid_translation
+    from .exceptions import CtrlfricError
     from .friction import Friction
 
     chain = _chain(args)
@@ -121,11 +126,17 @@ def _design(args, out):
                                   desensitize=args.desensitize, sensitivity_order=args.order)
     data = res.to_dict()
     refined = None
-    if res.get("robust") is None and res.success:
-        refined = res.refine()
-        data["refined"] = {"switch_times": refined.switch_times.tolist(), "tf": refined.tf,
-                           "residual": refined.residual, "method": refined.method,
-                           "success": refined.success, "reason": refined.message}
+    if args.refine and res.get("robust") is None:
+        if args.refine_seconds is not None and not args.refine_seconds > 0:
+            raise CtrlfricError("--refine-seconds must be positive")
+        refined = res.refine(max_seconds=args.refine_seconds)
+        data["refined"] = {"success": refined.success, "reason": refined.message,
+                           "seconds": refined.seconds, "method": refined.method,
+                           "stopped": refined.stopped,
+                           "switch_times": refined.switch_times.tolist() if refined.success
+                           else None,
+                           "tf": refined.tf if refined.success else None,
+                           "residual": refined.residual if refined.success else None}
     else:
         data["refined"] = None
     if args.json:

@@ -35,6 +35,8 @@ _BUILTIN = {
     # equivalent control (Eq. 15)
     "equivalent.stuck_tolerance": 1e-4,  # stuck if v <= eps + tol * d / t_f
     "equivalent.hold_margin": 1e-3,  # switch off only if |spring| <= (1 - margin) f_s
+    # exact switch times
+    "refine.max_seconds": 5.0,  # time budget of cf.refine
     # verification
     "verify.linear_rtol": 1e-6,  # final-state error of the ZOH propagation (scaled)
     "verify.position_rtol": 1e-6,  # nonlinear final position error / L (sliding designs)

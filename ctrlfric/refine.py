@@ -1,43 +1,56 @@
 """Exact switch times beyond the sampling grid (continuous-time refinement).
 
-A sampled LP can only switch on its grid.  :func:`refine` keeps a design's
-pulse structure (the order and levels of its bang and off segments, from
-:attr:`DesignResult.pulses`) and solves for the segment durations in
-continuous time:
+A sampled LP can only switch on its grid.  :func:`refine` takes a verified
+design's pulse structure (the order and levels of its segments) and solves
+for the segment durations in continuous time, within a budget of seconds:
 
 ``'newton'``
-    Designs whose frictional body never sticks: the plant with the constant
-    friction bias is linear, so the final state is an exact function of the
-    switch times (matrix exponentials) with an analytic Jacobian
-    ``d x(t_f) / d t_i = e^{A (t_f - t_i)} B (a_i - a_{i+1})``.  Newton's
-    method on the final-state conditions (and the sensitivity conditions of a
-    desensitized design) converges quadratically; the result is the true
-    continuous minimum for that structure, never later than the LP's ``t_f``.
+    Designs whose frictional body never sticks.  With the constant friction
+    bias the plant is linear, so the final state is an exact function of the
+    durations (matrix exponentials) with an analytic Jacobian
+    ``d x(t_f) / d t_i = e^{A (t_f - t_i)} B (a_i - a_{i+1})``.  The
+    structure comes from the sign pattern of the samples (each sample goes to
+    the nearest input level), so samples at a switch and interior-point
+    round-off do not create segments, and it is the same for any ``N``
+    that resolves the input.  When the structure has as many durations as
+    terminal conditions (final state and, for desensitized designs, the
+    sensitivity states), Newton's method solves them; when it has more, the
+    durations solve the minimum-time problem ``min sum(d)`` subject to the
+    terminal conditions, ``d >= 0`` and, with friction, the frictional
+    velocity ``>= 0`` between the switches (SLSQP), durations that shrink to
+    zero are removed, and the first-order optimality (KKT) residual is
+    reported in ``optimality``.
 ``'shooting'``
-    Designs with stiction or positive pulses: the durations are adjusted so
-    that the nonlinear stick-slip simulation itself ends at rest at the target
-    and the frictional body never travels backwards (least squares on
-    :func:`ctrlfric.simulate_friction`, with the backward travel as one more
-    residual), within the LP's final time.  A compensation segment holds the
-    stuck body with the force that cancels its spring force; it starts where
-    the simulated body comes to rest and ends once static friction can hold
-    the body with a margin of ``HOLD_MARGIN``.
+    Designs with stiction.  The durations are adjusted so that the nonlinear
+    stick-slip simulation itself ends at rest at the target and the
+    frictional body never travels backwards (least squares on
+    :func:`ctrlfric.simulate_friction`), first with the final time kept at
+    most the LP's, then free.  Shooting does not minimise ``t_f``
+    (``tf_minimized`` is False): it makes the LP's structure exact.
 
-Every refined profile is verified: the amplitudes stay the design's levels
-(so the bounds hold), and the refined input is run through the stick-slip
-simulator on a dense grid (at least 2000 points besides the switch times):
-the frictional velocity is checked between switches, not only at samples,
-and the final error and residual energy are reported.
+Every refined profile is verified independently: the pulse sequence runs
+through the stick-slip simulator on a dense grid (at least 2000 points
+besides the switch times) and must reach the target within the thresholds of
+a sliding design (:func:`ctrlfric.verify.acceptance_thresholds`: ``1e-6 L``;
+backward travel ``<= 1e-6 L``, a brief reversal being part of the simulated
+nonlinear model); its ``t_f`` may lie below the LP's only by the
+sampling gap, at most one sample interval per switch.  A refinement that
+fails any of this, or runs out of time, says why in ``message`` and keeps
+``success=False``; the design's own verified pulses stay in ``design``.
 """
+
+import time
 
 import numpy as np
 from scipy.linalg import expm
-from scipy.optimize import OptimizeResult, least_squares
+from scipy.optimize import OptimizeResult, least_squares, minimize
 
+from .config import get
 from .exceptions import CtrlfricError
 from .pulses import BANG, COMPENSATION, OFF, TRANSITION, PulseSequence
 from .result import DesignResult
 from .simulate import simulate_friction
+from .verify import acceptance_thresholds, backward_travel
 
 __all__ = ["refine", "RefinedDesign"]
 
@@ -48,9 +61,27 @@ class RefinedDesign(OptimizeResult):
     Attributes
     ----------
     success : bool
-        The refined input passed its verification.
+        The refined input passed its independent verification.
+    message : str
+        What happened: the verification's verdict, or why the refinement
+        stopped or failed.
+    stopped : str
+        ``'converged'``, ``'budget'`` (ran out of ``max_seconds``),
+        ``'iterations'`` or ``'refused'`` (the design failed its own
+        verification, nothing was refined).
+    seconds : float
+        Wall time of the refinement.
     method : str
-        ``'newton'`` or ``'shooting'``.
+        ``'newton'`` (square Newton), ``'minimum-time'`` (more durations than
+        conditions: ``t_f`` minimised) or ``'shooting'``.
+    tf_minimized : bool
+        Whether ``t_f`` was minimised over the durations (Newton on a square
+        system gives the only nearby solution, so it counts as minimised).
+    optimality : float or None
+        KKT residual of the minimum-time problem (``'minimum-time'`` only).
+    strategy : dict
+        Shooting: ``{'keep_tf': True}`` when the final time was kept at most
+        the LP's, ``{'keep_tf': False}`` when it was free.
     pulses : PulseSequence
         The refined input.
     tf : float
@@ -69,12 +100,12 @@ class RefinedDesign(OptimizeResult):
         Smallest frictional velocity on the dense grid (direction of motion).
     backward_travel : float
         Distance the frictional body travels against the manoeuvre, relative
-        to the move length (at most 1e-6 for a successful refinement; a
-        sliding design refined by Newton must keep a positive velocity).
+        to the move length.
     iterations : int
-    response : FrictionResponseData
+    response : FrictionResponseData or None
     design : DesignResult
-        The sampled design that was refined.
+        The sampled design that was refined (its pulses are the verified
+        fallback when the refinement fails).
 
     Examples
     --------
@@ -101,38 +132,137 @@ class RefinedDesign(OptimizeResult):
 
     def __repr__(self):
         return (f"RefinedDesign(success={self.success}, method={self.method!r}, "
-                f"tf={self.tf:.9g}, residual={self.residual:.2e})")
+                f"tf={self.tf:.9g}, residual={self.residual:.2e}, stopped={self.stopped!r})")
 
 
-def _structure(result):
-    """The design's segments as (kind, levels, piece fractions, duration).
+class _OutOfTime(Exception):
+    """The refinement's time budget is spent."""
 
-    Bang segments get the exact bound they sit at; a compensation segment
-    keeps its sampled pieces, described by their fractions of its duration.
+
+class _Budget:
+    def __init__(self, seconds):
+        self.start = time.perf_counter()
+        self.limit = float(seconds)
+
+    @property
+    def elapsed(self):
+        return time.perf_counter() - self.start
+
+    def check(self):
+        if self.elapsed > self.limit:
+            raise _OutOfTime
+
+
+# ---- structure ---------------------------------------------------------------
+
+def _sliding_structure(result):
+    """Levels and durations of a design that never sticks, from its samples.
+
+    A sample within ``1e-3 max|u|`` of a level (the bounds, and 0 when the
+    design has off segments of several samples) belongs to it.  A run of at
+    most two samples between levels is resolved by its impulse: between two
+    different levels it is the switch between them, between equal levels a
+    short pulse at the bound in its direction.  Longer runs (which a design
+    that never sticks should not have) go sample by sample to the nearest
+    level.  So samples at a switch and interior-point round-off create no
+    segments, and the structure is the same for any ``N`` that resolves the
+    input.
     """
-    span = max(abs(result.umax), abs(result.umin))
-    bp = result.pulses.breakpoints
-    out = []
-    for start, end, kind, values in result.pulses.segments():
-        if kind == BANG:
-            mean = float(np.mean(values))
-            level = result.umax if mean > 0.5 * (result.umax + result.umin) else result.umin
-            if abs(mean - level) > 1e-3 * span:
-                level = mean
-            levels, frac = np.array([level]), np.array([1.0])
-        elif kind in (OFF, TRANSITION):  # a transition sliver is the sampled stop instant
-            kind = OFF
-            levels, frac = np.array([0.0]), np.array([1.0])
+    u = np.asarray(result.inputs_equivalent, float)
+    dt = result.tf / result.num_samples
+    span = max(abs(result.umin), abs(result.umax))
+    levels = [result.umin, result.umax]
+    long_off = [e - s for s, e, k, _ in result.pulses.segments() if k == OFF]
+    if 0.0 not in levels and any(w >= 2.5 * dt for w in long_off):
+        levels.append(0.0)
+    levels = np.array(sorted(set(levels)))
+    gap = np.abs(u[:, None] - levels[None, :])
+    label = np.where(gap.min(axis=1) <= 1e-3 * span, levels[np.argmin(gap, axis=1)], np.nan)
+    pieces = []  # (level, duration)
+    k = 0
+    while k < u.size:
+        if not np.isnan(label[k]):
+            pieces.append((float(label[k]), dt))
+            k += 1
+            continue
+        end = k
+        while end < u.size and np.isnan(label[end]):
+            end += 1
+        a = label[k - 1] if k > 0 else np.nan
+        b = label[end] if end < u.size else np.nan
+        width = (end - k) * dt
+        impulse = float(np.sum(u[k:end]) * dt)
+        if end - k <= 2 and not np.isnan(a) and not np.isnan(b) and a != b:
+            f = float(np.clip((impulse - b * width) / ((a - b) * width), 0.0, 1.0))
+            pieces += [(float(a), f * width), (float(b), (1 - f) * width)]
+        elif end - k <= 2 and not np.isnan(a) and a == b:
+            top = levels[-1] if impulse > a * width else levels[0]
+            f = float(np.clip((impulse - a * width) / ((top - a) * width), 0.0, 1.0))
+            pieces += [(float(a), 0.5 * (1 - f) * width), (float(top), f * width),
+                       (float(a), 0.5 * (1 - f) * width)]
         else:
+            for j in range(k, end):
+                pieces.append((float(levels[np.argmin(gap[j])]), dt))
+        k = end
+    out_levels, out_d = [], []
+    for level, w in pieces:
+        if w <= 0:
+            continue
+        if out_levels and out_levels[-1] == level:
+            out_d[-1] += w
+        else:
+            out_levels.append(level)
+            out_d.append(w)
+    return np.array(out_levels), np.array(out_d)
+
+
+def _stiction_structure(result):
+    """Segments of a design with stiction as (kind, levels, piece fractions, duration).
+
+    Transition slivers belong to the off segment around them; a compensation
+    run of at most two samples between two different levels is a switch that
+    fell between samples (it is split between them, keeping its impulse).
+    """
+    pulses = result.pulses.without_transitions()
+    bp = pulses.breakpoints
+    dt = result.tf / result.num_samples
+    segs = []
+    for start, end, kind, values in pulses.segments():
+        if kind == COMPENSATION:
             levels = np.asarray(values, float)
             edges = np.r_[start, bp[(bp > start) & (bp < end)], end]
-            frac = np.diff(edges) / (end - start)
-        out.append((kind, levels, frac, end - start))
-    return out
+            segs.append([kind, levels, np.diff(edges) / (end - start), end - start])
+        else:
+            level = 0.0 if kind == OFF else _bound(result, float(np.mean(values)))
+            segs.append([kind, np.array([level]), np.array([1.0]), end - start])
+    out = []
+    for i, seg in enumerate(segs):
+        short = seg[0] == COMPENSATION and seg[3] <= 2.5 * dt and 0 < i < len(segs) - 1 \
+            and segs[i - 1][0] != COMPENSATION and segs[i + 1][0] != COMPENSATION
+        if short:
+            a, b = segs[i - 1][1][0], segs[i + 1][1][0]
+            impulse = float(np.sum(seg[1] * seg[2]) * seg[3])
+            frac = 0.5 if a == b else float(np.clip((impulse - b * seg[3]) / ((a - b) * seg[3]),
+                                                    0.0, 1.0))
+            out[-1][3] += frac * seg[3]
+            segs[i + 1][3] += (1 - frac) * seg[3]
+            continue
+        if out and out[-1][0] == seg[0] != COMPENSATION and out[-1][1][0] == seg[1][0]:
+            out[-1][3] += seg[3]
+            continue
+        out.append(seg)
+    return [tuple(s) for s in out]
+
+
+def _bound(result, mean):
+    """The input bound a bang segment sits at (its mean if it sits at neither)."""
+    span = max(abs(result.umax), abs(result.umin))
+    level = result.umax if mean > 0.5 * (result.umax + result.umin) else result.umin
+    return level if abs(mean - level) <= 1e-3 * span else mean
 
 
 def _sequence(structure, durations):
-    """PulseSequence for the structure with segment ``durations``."""
+    """PulseSequence for a stiction structure with segment ``durations``."""
     bps, amps, kinds = [0.0], [], []
     for (kind, levels, frac, _), dur in zip(structure, durations, strict=True):
         t0 = bps[-1]
@@ -147,259 +277,312 @@ def _sequence(structure, durations):
     return PulseSequence(bps, amps, kinds)
 
 
-def _scale(result, plant_scale_tf):
-    plant = result.plant
-    L = plant.move_length(result.initial_state, result.final_state)
-    return L, plant.state_scale(L, L / plant_scale_tf)
+def _level_sequence(levels, durations):
+    """PulseSequence of constant levels (bang or off) with positive durations."""
+    keep = durations > 0
+    bps = np.r_[0.0, np.cumsum(durations[keep])]
+    return PulseSequence(bps, levels[keep],
+                         [OFF if a == 0 else BANG for a in levels[keep]])
 
 
-def _newton(result, structure, max_iter, tol):
-    """Newton on the linear biased model (with sensitivity states if any)."""
-    if result.get("sensitivity") is not None:
-        aug = result.sensitivity
-        plant = aug.plant
-        x0 = aug.extend(result.direction * result.initial_state)
-        xf = aug.extend(result.direction * result.final_state)
-        rows = np.setdiff1d(np.arange(plant.nstates), aug.free_final)
-        L = result.plant.move_length(result.initial_state, result.final_state)
-        scale = aug.state_scale(L, L / result.tf)
-    else:
-        plant = result.plant
-        x0 = result.direction * result.initial_state
-        xf = result.direction * result.final_state
-        rows = np.arange(plant.nstates)
-        L, scale = _scale(result, result.tf)
-    A, B = plant.A, plant.B
-    nx = A.shape[0]
-    bias = result.friction.coulomb if result.friction is not None else 0.0
-    levels = np.array([result.direction * s[1][0] for s in structure]) - bias
-    d = np.array([s[3] for s in structure], dtype=float)
-    aug_m = np.zeros((nx + 1, nx + 1))
-    aug_m[:nx, :nx] = A
-    aug_m[:nx, nx] = B
+# ---- linear model: Newton and minimum time -----------------------------------
 
-    def final_and_jacobian(d):
-        x = x0.copy()
-        ends = []
-        for dur, a in zip(d, levels, strict=True):
-            E = expm(aug_m * dur)
-            x = E[:nx, :nx] @ x + E[:nx, nx] * a
-            ends.append(x)
-        tf = d.sum()
-        bounds = np.cumsum(d)
+class _LinearModel:
+    """Final state of the biased linear plant (with sensitivity states) for durations."""
+
+    def __init__(self, result):
+        aug = result.get("sensitivity")
+        plant = aug.plant if aug is not None else result.plant
+        d = result.direction
+        self.x0 = aug.extend(d * result.initial_state) if aug else d * result.initial_state
+        self.xf = aug.extend(d * result.final_state) if aug else d * result.final_state
+        self.rows = (np.setdiff1d(np.arange(plant.nstates), aug.free_final) if aug
+                     else np.arange(plant.nstates))
+        self.L = result.plant.move_length(result.initial_state, result.final_state)
+        self.scale_of = aug.state_scale if aug else result.plant.state_scale
+        self.A, self.B = plant.A, plant.B
+        self.vel = result.plant.velocity_index
+        self.bias = result.friction.coulomb if result.friction is not None else 0.0
+        self.direction = d
+        nx = self.A.shape[0]
+        self.aug = np.zeros((nx + 1, nx + 1))
+        self.aug[:nx, :nx] = self.A
+        self.aug[:nx, nx] = self.B
+
+    def forcing(self, levels):
+        return self.direction * np.asarray(levels, float) - self.bias
+
+    def residual(self, levels, d, tf_scale):
+        """Scaled terminal residual and its Jacobian in the durations."""
+        a = self.forcing(levels)
+        nx = self.A.shape[0]
+        x = self.x0.copy()
+        Phi = []
+        for dur, ai in zip(d, a, strict=True):
+            E = expm(self.aug * max(dur, 0.0))
+            Phi.append(E[:nx, :nx])
+            x = E[:nx, :nx] @ x + E[:nx, nx] * ai
+        tf = float(np.sum(d))
         Jb = np.empty((nx, d.size))
-        for i in range(d.size - 1):  # boundary i between segment i and i+1
-            Jb[:, i] = expm(A * (tf - bounds[i])) @ B * (levels[i] - levels[i + 1])
-        Jb[:, -1] = A @ x + B * levels[-1]  # moving t_f (end of last segment)
-        # durations: b_i = sum_{k<=i} d_k, so dx/dd_k = sum_{i>=k} dx/db_i
-        Jd = np.cumsum(Jb[:, ::-1], axis=1)[:, ::-1]
-        return x, Jd
+        after = np.eye(nx)  # e^{A (t_f - b_i)}: the segments after boundary i
+        for i in range(d.size - 2, -1, -1):  # boundary i between segment i and i + 1
+            after = after @ Phi[i + 1]
+            Jb[:, i] = after @ self.B * (a[i] - a[i + 1])
+        Jb[:, -1] = self.A @ x + self.B * a[-1]  # the end of the last segment
+        Jd = np.cumsum(Jb[:, ::-1], axis=1)[:, ::-1]  # b_i = sum_{k<=i} d_k
+        scale = self.scale_of(self.L, self.L / tf_scale)
+        return ((x - self.xf) / scale)[self.rows], (Jd / scale[:, None])[self.rows]
 
+    def velocities(self, levels, d, points=8):
+        """Frictional velocity at ``points`` interior points of every segment."""
+        a = self.forcing(levels)
+        nx = self.A.shape[0]
+        x = self.x0.copy()
+        out = []
+        for dur, ai in zip(d, a, strict=True):
+            dur = max(dur, 0.0)
+            for j in range(1, points):
+                E = expm(self.aug * (dur * j / points))
+                out.append(E[self.vel, :nx] @ x + E[self.vel, nx] * ai)
+            E = expm(self.aug * dur)
+            x = E[:nx, :nx] @ x + E[:nx, nx] * ai
+        return np.array(out)
+
+
+def _newton(model, levels, d, tf_scale, budget, max_iter, tol):
+    """Gauss-Newton on the terminal conditions (least-norm steps), durations kept >= 0."""
     it = 0
     for it in range(1, max_iter + 1):
-        x, J = final_and_jacobian(d)
-        r = ((x - xf) / scale)[rows]
+        budget.check()
+        r, J = model.residual(levels, d, tf_scale)
         if np.max(np.abs(r)) < tol:
             break
-        Js = (J / scale[:, None])[rows]
-        step = np.linalg.lstsq(Js, -r, rcond=None)[0]
-        # damp steps that would make a duration negative
+        step = np.linalg.lstsq(J, -r, rcond=None)[0]
         shrink = 1.0
         neg = step < 0
         if np.any(neg):
             shrink = min(1.0, 0.9 * np.min(d[neg] / -step[neg]))
         d = d + shrink * step
-    x, _ = final_and_jacobian(d)
-    return d, float(np.max(np.abs(((x - xf) / scale)[rows]))), it
+    else:
+        it = max_iter + 1  # did not converge
+    r, _ = model.residual(levels, d, tf_scale)
+    return d, float(np.max(np.abs(r))), it
 
 
-#: a compensation segment ends only when the spring force is this far inside the
-#: stiction band (the paper, Section 3: switching off near the bound risks motion)
-HOLD_MARGIN = 1e-3
-
-
-def _hold_forces(plant, x_start, edges):
-    """Mean input over each piece that holds the stuck body (cancels its spring force).
-
-    While the body is stuck the rest of the plant evolves as ``x' = A0 x``
-    (its velocity row zeroed) whatever the input, so the force to cancel is
-    known: ``u = -A[vel] x(t) / gain``, averaged over each piece.
-    """
-    vel = plant.velocity_index
-    A0 = plant.A.copy()
-    A0[vel] = 0.0
-    nx = A0.shape[0]
-    aug = np.zeros((2 * nx, 2 * nx))
-    aug[:nx, :nx] = A0
-    aug[:nx, nx:] = np.eye(nx)
-    row = plant.A[vel] / plant.input_gain
-    out = []
-    for t0, t1 in zip(edges[:-1], edges[1:], strict=True):
-        E0, E1 = expm(aug * (t0 - edges[0])), expm(aug * (t1 - edges[0]))
-        integral = (E1[:nx, nx:] - E0[:nx, nx:]) @ x_start
-        out.append(-row @ integral / (t1 - t0))
-    return np.array(out)
-
-
-def _simulate_structure(result, structure, durations, hold=True):
-    """Simulate the structure; compensation pieces hold the body (see _hold_forces).
-
-    Returns the PulseSequence actually applied and the simulation.
-    """
-    sys, fr, plant = result.sys, result.friction, result.plant
-    x = np.asarray(result.initial_state, float)
-    t0 = 0.0
-    bps, amps, kinds = [0.0], [], []
-    times, states, modes, events = [], [], [], []
-
-    def run(edges, values):
-        nonlocal x
-        sim = simulate_friction(sys, edges - edges[0], values, fr, x)
-        times.append(edges[0] + sim.time)
-        states.append(sim.states)
-        modes.append(sim.mode)
-        events.extend((edges[0] + t, k) for t, k in sim.events)
-        x = sim.final_state
-
-    pending_e, pending_a = [0.0], []
-    for (kind, levels, frac, _), dur in zip(structure, durations, strict=True):
-        if dur <= 0:
-            continue
-        edges = t0 + dur * np.r_[0.0, np.cumsum(frac)]
-        if kind == COMPENSATION:
-            if pending_a:
-                run(np.asarray(pending_e), np.asarray(pending_a))
-            values = _hold_forces(plant, x, edges) if hold else np.asarray(levels, float)
-            run(edges, values)
-            pending_e, pending_a = [edges[-1]], []
+def _prune(levels, d, tiny):
+    """Drop segments of (nearly) zero duration and merge equal neighbours."""
+    keep = d > tiny
+    levels, d = levels[keep], d[keep]
+    out_l, out_d = [], []
+    for a, w in zip(levels, d, strict=True):
+        if out_l and out_l[-1] == a:
+            out_d[-1] += w
         else:
-            values = np.asarray(levels, float)
-            pending_e.append(edges[-1])
-            pending_a.append(values[0])
-        for e, a in zip(edges[1:], values, strict=True):
-            bps.append(float(e))
-            amps.append(float(a))
-            kinds.append(kind)
-        t0 = edges[-1]
-    if pending_a:
-        run(np.asarray(pending_e), np.asarray(pending_a))
-    seq = PulseSequence(bps, amps, kinds)
-    return seq, (np.concatenate(times), np.hstack(states), events, x)
+            out_l.append(a)
+            out_d.append(w)
+    return np.array(out_l), np.array(out_d)
 
 
-def _align_compensation(result, structure, durations):
-    """Start every compensation segment where the body actually comes to rest.
+def _minimum_time(model, levels, d, tf_scale, budget, max_iter, friction):
+    """min sum(d) s.t. terminal conditions, d >= 0 and (friction) v >= 0; KKT residual."""
+    floor = 1e-6  # relative to L / t_f: a sliding body must not touch zero (Eq. 10)
 
-    The LP reaches its velocity floor on a sample; the stick-slip body stops
-    somewhat earlier or later.  Holding it from the true instant is what the
-    LP's compensation means, and it starts the shooting next to a solution.
-    """
-    d = durations.copy()
-    for k, seg in enumerate(structure):
-        if seg[0] != COMPENSATION or k == 0 or structure[k - 1][0] == COMPENSATION:
-            continue
-        start_prev = float(np.sum(d[:k - 1]))
-        trial = d[:k].copy()
-        trial[-1] *= 2.0  # let the previous segment run on until the body stops
-        _, (_, _, events, _) = _simulate_structure(result, structure[:k], trial)
-        stops = [t for t, kind in events if kind in ("stick", "reversal") and t > start_prev]
-        if stops:
-            d[k - 1] = stops[0] - start_prev
-        # hold until static friction alone can take over with a margin, then switch off
-        if result.friction is not None and k + 1 < len(structure):
-            _, (_, _, _, x_hold) = _simulate_structure(result, structure[:k], d[:k])
-            start = float(np.sum(d[:k]))
-            grid = start + np.linspace(0.0, 3.0 * d[k], 601)
-            force = np.abs(_hold_forces(result.plant, x_hold, grid))
-            limit = (1.0 - HOLD_MARGIN) * result.friction.static
-            beyond = np.flatnonzero(force > limit)
-            if beyond.size and beyond[-1] + 1 < force.size:
-                new_end = grid[beyond[-1] + 1]
-                grow = new_end - (start + d[k])
-                if grow > 0 and d[k + 1] > grow:
-                    d[k] += grow
-                    d[k + 1] -= grow
-    return d
+    last = {}
+
+    def terminal(x):  # SLSQP asks for the value and the Jacobian separately
+        key = x.tobytes()
+        if key not in last:
+            budget.check()
+            last.clear()
+            last[key] = model.residual(levels, x, tf_scale)
+        return last[key]
+
+    def eq(x):
+        return terminal(x)[0]
+
+    def eq_jac(x):
+        return terminal(x)[1]
+
+    vscale = model.L / tf_scale
+    cons = [{"type": "eq", "fun": eq, "jac": eq_jac}]
+
+    def solve(start, constraints):
+        return minimize(lambda x: float(np.sum(x)), start, jac=lambda x: np.ones_like(x),
+                        method="SLSQP", bounds=[(0.0, None)] * d.size, constraints=constraints,
+                        options={"maxiter": max_iter * 4, "ftol": 1e-13})
+
+    sol = solve(d, cons)
+    if friction and model.velocities(levels, np.maximum(sol.x, 0.0)).min() / vscale < floor:
+        # the velocity constraint is active: solve again with it (finite-difference rows)
+        cons.append({"type": "ineq", "fun": lambda x: model.velocities(levels, x) / vscale
+                     - floor})
+        sol = solve(d, cons)
+    x = np.maximum(sol.x, 0.0)
+    # first-order optimality on the free durations: 1 + J^T lambda = 0
+    _, J = model.residual(levels, x, tf_scale)
+    free = x > 1e-9 * np.sum(x)
+    G = J[:, free]
+    if friction:
+        v = model.velocities(levels, x) / vscale
+        active = v < 1e-6
+        if active.any():
+            h = 1e-7 * np.sum(x)
+            rows = []
+            for i in np.flatnonzero(free):
+                xp = x.copy()
+                xp[i] += h
+                rows.append((model.velocities(levels, xp) / vscale - v)[active] / h)
+            G = np.vstack([G, np.array(rows).T])
+    lam = np.linalg.lstsq(G.T, -np.ones(G.shape[1]), rcond=None)[0]
+    kkt = float(np.max(np.abs(1.0 + G.T @ lam))) if G.size else 1.0
+    return x, kkt, int(sol.nit)
 
 
-def _shoot(result, structure, max_iter, tol, *, hold, align, keep_tf):
-    """Least squares on the nonlinear simulation's final state and backward travel.
+# ---- shooting on the stick-slip simulation ---------------------------------------
 
-    ``hold``: compensation pieces hold the stuck body (else the LP's values,
-    stretched with their segment); ``align``: start from
-    :func:`_align_compensation`; ``keep_tf``: the input may not end later
-    than the sampled design.
-    """
-    L, scale = _scale(result, result.tf)
+#: backward travel a refined input may show in the stick-slip simulation, relative to
+#: the move: the refined input is verified on the nonlinear model itself, so a brief
+#: reversal is simulated, not a model error; the design's own check allows 1e-9
+REFINED_BACKWARD = 1e-6
+#: shooting stops once the scaled final error and backward travel are below this
+SHOOTING_TOL = 1e-9
+#: ... or once they are below STALL_LEVEL and have not halved in STALL_ITERATIONS steps
+STALL_LEVEL, STALL_ITERATIONS = 1e-7, 3
+
+
+def _shoot(result, structure, budget, max_iter, *, keep_tf):
+    """Least squares on the nonlinear simulation's final state and backward travel."""
+    L = result.plant.move_length(result.initial_state, result.final_state)
+    scale = result.plant.state_scale(L, L / result.tf)
     d0 = np.array([s[3] for s in structure], dtype=float)
-    if align:
-        d0 = _align_compensation(result, structure, d0)
     vel = result.plant.velocity_index
     T = result.tf
+    best = {"r": None, "x": None}
 
     def full(x):
         return np.r_[x, T - np.sum(x)] if keep_tf else np.asarray(x, float)
 
-    calls = [0]
-
     def residual(x):
-        calls[0] += 1
+        budget.check()  # a hard stop: one simulation at most after the budget is spent
         d = full(x)
         late = max(0.0, -d[-1]) / T
         d[-1] = max(d[-1], 0.0)
-        _, (t, X, _, xf) = _simulate_structure(result, structure, d, hold)
-        # distance travelled backwards: zero unless the body reverses (it must not)
-        v = result.direction * X[vel]
-        back = np.sum(np.diff(t) * np.maximum(0.0, -0.5 * (v[1:] + v[:-1]))) / L
-        r = np.r_[(xf - result.final_state) / scale, back, late]
-        if np.max(np.abs(r)) < max(tol, SHOOTING_TOL):
-            raise _Converged(x, r)
+        seq = _sequence(structure, d)
+        sim = simulate_friction(result.sys, seq.breakpoints, seq.amplitudes, result.friction,
+                                result.initial_state)
+        back = backward_travel(sim.time, result.direction * sim.states[vel], L)
+        r = np.r_[(sim.final_state - result.final_state) / scale, back, late]
+        if best["r"] is None or np.max(np.abs(r)) < np.max(np.abs(best["r"])):
+            best["r"], best["x"] = r, np.array(x, float)
         return r
+
+    stopped = ["iterations"]
+
+    history = []
+
+    def callback(x):
+        now = np.inf if best["r"] is None else float(np.max(np.abs(best["r"])))
+        history.append(now)
+        stalled = len(history) > STALL_ITERATIONS and now < STALL_LEVEL \
+            and now > 0.5 * history[-1 - STALL_ITERATIONS]
+        if now < SHOOTING_TOL or stalled:
+            stopped[0] = "converged"
+            raise StopIteration
+        if budget.elapsed > budget.limit:
+            stopped[0] = "budget"
+            raise StopIteration
 
     x0 = d0[:-1] if keep_tf else d0
     try:
         sol = least_squares(residual, x0, bounds=(0.0, np.inf), method="trf",
                             x_scale=x0 + 1e-12, xtol=1e-15, ftol=1e-15, gtol=1e-15,
-                            max_nfev=max_iter * (d0.size + 1), diff_step=1e-7)
-        x, r = sol.x, sol.fun
-    except _Converged as done:
-        x, r = done.x, done.r
-    d = full(x)
+                            max_nfev=max_iter * (d0.size + 1), diff_step=1e-7,
+                            callback=callback)
+        if sol.status > 0:  # least_squares' own stopping test
+            stopped[0] = "converged"
+    except _OutOfTime:
+        stopped[0] = "budget"
+    stopped = stopped[0]
+    if best["x"] is None:
+        return d0, np.inf, stopped
+    d = full(best["x"])
     d[-1] = max(d[-1], 0.0)
-    return d, float(np.max(np.abs(r))), calls[0]
+    return d, float(np.max(np.abs(best["r"]))), stopped
 
 
-class _Converged(Exception):
-    """Raised inside the residual once the target is met (least_squares has no callback)."""
+# ---- verification -------------------------------------------------------------
 
-    def __init__(self, x, r):
-        super().__init__()
-        self.x, self.r = np.array(x, dtype=float), r
+def _verify(result, seq, fields, dense_points):
+    """Independent check of a refined sequence: dense stick-slip simulation, bounds, gap."""
+    limits = acceptance_thresholds(False)
+    grid = np.union1d(seq.breakpoints, np.linspace(0.0, seq.tf, dense_points))
+    u = seq(grid[:-1] + 0.5 * np.diff(grid))
+    sim = simulate_friction(result.sys, grid, u, result.friction, result.initial_state)
+    tf = seq.tf
+    plant = result.plant
+    L = plant.move_length(result.initial_state, result.final_state)
+    err = (sim.final_state - result.final_state) / plant.state_scale(L, L / tf)
+    vel = result.direction * sim.states[plant.velocity_index]
+    energy = plant.energy(sim.final_state, result.final_state) if plant.M is not None else None
+    span = max(abs(result.umin), abs(result.umax))
+    in_bounds = bool(np.all(seq.amplitudes <= result.umax + 1e-9 * span)
+                     and np.all(seq.amplitudes >= result.umin - 1e-9 * span))
+    residual = float(np.max(np.abs(err)))
+    backward = backward_travel(sim.time, vel, L) if result.friction is not None else 0.0
+    # the continuous optimum lies below the sampled one by at most the sampling gap
+    gap = (len(seq.switch_times) + 1) * result.tf / result.num_samples
+    failures = []
+    if not in_bounds:
+        failures.append("the refined amplitudes leave the input bounds")
+    if not residual <= limits["position_rtol"]:
+        failures.append(f"the stick-slip simulation misses the target by {residual:.2e} "
+                        f"(> {limits['position_rtol']:.0e})")
+    if not backward <= REFINED_BACKWARD:
+        failures.append(f"the body slides backwards by {backward:.2e} L "
+                        f"(> {REFINED_BACKWARD:.0e})")
+    if tf < result.tf - gap:
+        failures.append(f"t_f = {tf:.9g} s lies {result.tf - tf:.2e} s below the sampled "
+                        f"minimum, more than the sampling gap {gap:.2e} s")
+    success = not failures
+    return RefinedDesign(
+        success=success, message="refined input verified" if success else "; ".join(failures),
+        pulses=seq, tf=tf, switch_times=seq.switch_times, residual=residual,
+        residual_energy=energy, backward_travel=backward,
+        min_frictional_velocity=float(vel.min()), response=sim, design=result, **fields)
 
 
-#: shooting stops once the scaled final error and backward travel are below this
-SHOOTING_TOL = 1e-9
+def _failed(result, reason, stopped, method, budget, **extra):
+    fields = dict(success=False, message=reason, stopped=stopped, method=method,
+                  seconds=budget.elapsed, tf_minimized=False, optimality=None, strategy={},
+                  pulses=result.pulses, tf=result.tf, switch_times=result.switch_times,
+                  residual=np.inf, model_residual=np.inf, residual_energy=None,
+                  backward_travel=np.nan, min_frictional_velocity=np.nan, iterations=0,
+                  response=None, design=result)
+    fields.update(extra)
+    return RefinedDesign(**fields)
 
-#: shooting strategies, tried in order until one verifies
-SHOOTING_STRATEGIES = (
-    {"hold": False, "align": False, "keep_tf": True},
-    {"hold": False, "align": False, "keep_tf": False},
-    {"hold": True, "align": True, "keep_tf": True},
-    {"hold": True, "align": True, "keep_tf": False},
-)
 
+# ---- entry point --------------------------------------------------------------
 
-def refine(result, method="auto", *, max_iter=50, tol=1e-12, dense_points=2000):
+def refine(result, method="auto", *, max_seconds=None, max_iter=50, tol=1e-12,
+           dense_points=2000):
     """Exact (continuous-time) switch times for a design's pulse structure.
 
     Parameters
     ----------
     result : DesignResult
-        A design from :func:`ctrlfric.design_rest_to_rest` (not range-robust).
+        A verified design from :func:`ctrlfric.design_rest_to_rest` (not
+        range-robust).
     method : {'auto', 'newton', 'shooting'}
-        ``'auto'``: Newton when the design never sticks, shooting otherwise.
+        ``'auto'``: the linear model (Newton or minimum time) when the design
+        never sticks, shooting otherwise.
+    max_seconds : float, optional
+        Time budget (default ``config.defaults['refine.max_seconds']``, 5 s).
+        A refinement that exceeds it stops with ``stopped='budget'`` and
+        ``success=False``.
     max_iter : int
-        Newton iterations (shooting: function evaluations per unknown).
+        Newton iterations (minimum time: SLSQP iterations / 4; shooting:
+        function evaluations per unknown).
     tol : float
         Target residual of the solved equations (scaled final state).
     dense_points : int
@@ -413,22 +596,17 @@ def refine(result, method="auto", *, max_iter=50, tol=1e-12, dense_points=2000):
     Raises
     ------
     CtrlfricError
-        Unknown method, a range-robust design, or an input without segments.
+        Not a design, unknown method, a range-robust design, or Newton asked
+        for a design with compensation segments.
 
     Notes
     -----
-    Newton solves as many conditions as the structure has durations; when
-    there are more durations than conditions the least-norm Newton step is
-    taken (the durations nearest the LP's).  The shooting method moves the
-    pieces of a compensation segment with its ends (stretching them).  For a
-    desensitized design, Newton also zeroes the sensitivity states; shooting
-    matches only the physical final state.  Shooting tries, in order, the
-    strategies of ``SHOOTING_STRATEGIES`` until one verifies: the LP's
-    compensation values stretched with their segment, or a compensation that
-    applies the force holding the stuck body (computed from the simulated
-    state) and starts where the simulated body stops; each first with the
-    final time kept at most the LP's, then with it free.  The reported
-    ``strategy`` says which one was used.
+    The structure of a design that never sticks is read from the samples'
+    nearest input levels, so it does not depend on ``N`` once ``N``
+    resolves the input.  Shooting (stiction designs) moves the pieces of a
+    compensation segment with its ends (stretching them) and matches only
+    the physical final state of a desensitized design.  See the module notes
+    for the verification.
 
     Examples
     --------
@@ -447,69 +625,66 @@ def refine(result, method="auto", *, max_iter=50, tol=1e-12, dense_points=2000):
                             "design's box conditions have no exact switch-time equations")
     if method not in ("auto", "newton", "shooting"):
         raise CtrlfricError(f"method must be 'auto', 'newton' or 'shooting', got {method!r}")
-    structure = _structure(result)
-    if not structure:
-        raise CtrlfricError("the design has no pulse segments to refine")
-    has_comp = any(s[0] == COMPENSATION for s in structure)
+    budget = _Budget(get("refine.max_seconds", max_seconds))
+    if not result.success:
+        return _failed(result, "the design failed its own verification; there is nothing "
+                       "verified to refine", "refused", method, budget)
+    stiction = bool(result.stuck.any())
+    if method == "newton" and stiction:
+        raise CtrlfricError("Newton refinement needs a design that never sticks; "
+                            "use method='shooting' for designs with stiction")
     if method == "auto":
-        method = "shooting" if (result.stuck.any() or has_comp) else "newton"
-    if method == "newton" and has_comp:
-        raise CtrlfricError("Newton refinement needs bang and off segments only; "
-                            "use method='shooting' for designs with compensation")
-    if method == "newton":
-        durations, model_residual, iterations = _newton(result, structure, max_iter, tol)
-        return _verify(result, method, _sequence(structure, durations), model_residual,
-                       iterations, dense_points, {})
+        method = "shooting" if stiction else "newton"
+    try:
+        if method == "newton":
+            return _refine_linear(result, budget, max_iter, tol, dense_points)
+        return _refine_shooting(result, budget, max_iter, dense_points)
+    except _OutOfTime:
+        return _failed(result, f"stopped by its budget of {budget.limit:g} s before a "
+                       "verified answer", "budget", method, budget)
+
+
+def _refine_linear(result, budget, max_iter, tol, dense_points):
+    model = _LinearModel(result)
+    levels, d = _sliding_structure(result)
+    conditions = model.rows.size
+    method, kkt, minimized = "newton", None, True
+    if d.size > conditions:
+        method = "minimum-time"
+        d, kkt, _ = _minimum_time(model, levels, d, result.tf, budget, max_iter,
+                                  result.friction is not None)
+        levels, d = _prune(levels, d, 1e-9 * result.tf)
+    d, model_residual, iterations = _newton(model, levels, d, result.tf, budget, max_iter, tol)
+    stopped = "converged" if iterations <= max_iter else "iterations"
+    levels, d = _prune(levels, d, 0.0)
+    seq = _level_sequence(levels, d)
+    out = _verify(result, seq, dict(method=method, stopped=stopped, tf_minimized=minimized,
+                                    optimality=kkt, strategy={},
+                                    model_residual=model_residual, iterations=iterations,
+                                    seconds=budget.elapsed), dense_points)
+    if out.success and stopped != "converged":
+        out.success = False
+        out.message = f"Newton did not converge in {max_iter} iterations"
+    out.seconds = budget.elapsed
+    return out
+
+
+def _refine_shooting(result, budget, max_iter, dense_points):
+    structure = _stiction_structure(result)
     best = None
-    for strategy in SHOOTING_STRATEGIES:
-        durations, model_residual, iterations = _shoot(result, structure, max_iter, tol,
-                                                       **strategy)
-        seq, _ = _simulate_structure(result, structure, durations, strategy["hold"])
-        out = _verify(result, method, seq, model_residual, iterations, dense_points, strategy)
-        if out.success:
-            return out
-        if best is None or out.residual + out.backward_travel < best.residual + \
-                best.backward_travel:
+    for keep_tf in (True, False):
+        d, model_residual, stopped = _shoot(result, structure, budget, max_iter,
+                                            keep_tf=keep_tf)
+        seq = _sequence(structure, d)
+        out = _verify(result, seq, dict(method="shooting", stopped=stopped, tf_minimized=False,
+                                        optimality=None, strategy={"keep_tf": keep_tf},
+                                        model_residual=model_residual, iterations=0,
+                                        seconds=budget.elapsed), dense_points)
+        if out.success or best is None or out.residual < best.residual:
             best = out
+        if out.success or stopped == "budget":
+            break
+    if not best.success and best.stopped == "budget":
+        best.message = (f"stopped by its budget of {budget.limit:g} s: " + best.message)
+    best.seconds = budget.elapsed
     return best
-
-
-def _verify(result, method, seq, model_residual, iterations, dense_points, strategy):
-    """Dense stick-slip check of a refined sequence; build the RefinedDesign."""
-    # verification on a dense grid by the stick-slip simulator
-    grid = np.union1d(seq.breakpoints, np.linspace(0.0, seq.tf, dense_points))
-    u = seq(grid[:-1] + 0.5 * np.diff(grid))
-    sim = simulate_friction(result.sys, grid, u, result.friction, result.initial_state)
-    tf = seq.tf
-    if method == "shooting" and seq.kinds[-1] == OFF:
-        # the input ends with an off segment: t_f is when the plant comes to rest
-        last_pulse_end = seq.breakpoints[np.flatnonzero(np.asarray(seq.amplitudes) != 0)[-1] + 1]
-        sticks = [t for t, k in sim.events if k == "stick" and t >= last_pulse_end - 1e-12]
-        if sticks:
-            tf = float(max(sticks[-1], last_pulse_end))
-            if tf < seq.tf:
-                seq = PulseSequence(np.r_[seq.breakpoints[seq.breakpoints < tf], tf],
-                                    seq.amplitudes[: np.sum(seq.breakpoints < tf)],
-                                    seq.kinds[: np.sum(seq.breakpoints < tf)])
-    L, scale = _scale(result, tf)
-    err = (sim.final_state - result.final_state) / scale
-    vel = result.direction * sim.states[result.plant.velocity_index]
-    energy = (result.plant.energy(sim.final_state, result.final_state)
-              if result.plant.M is not None else None)
-    span = max(abs(result.umin), abs(result.umax))
-    in_bounds = bool(np.all(seq.amplitudes <= result.umax + 1e-9 * span)
-                     and np.all(seq.amplitudes >= result.umin - 1e-9 * span))
-    residual = float(np.max(np.abs(err)))
-    inside = (sim.time > 0) & (sim.time < tf)
-    backward = float(np.sum(np.diff(sim.time) * np.maximum(0.0, -0.5 * (vel[1:] + vel[:-1])))
-                     / L) if result.friction is not None else 0.0
-    success = bool(in_bounds and residual < 1e-6 and backward < 1e-6
-                   and (result.friction is None or method == "shooting"
-                        or vel[inside].min() > 0))
-    return RefinedDesign(
-        success=success, method=method, pulses=seq, tf=tf, switch_times=seq.switch_times,
-        residual=residual, model_residual=model_residual, residual_energy=energy,
-        backward_travel=backward, strategy=strategy,
-        min_frictional_velocity=float(vel.min()), iterations=iterations, response=sim,
-        design=result, message="refined input verified" if success else
-        "refined input failed its verification")

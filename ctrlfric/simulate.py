@@ -145,21 +145,30 @@ class _ExactFlow:
             aug[:nx, nx:] = np.eye(nx)
             E = expm(aug * tau)
             hit = (E[:nx, :nx], E[:nx, nx:])
-            if len(self.cache) < 4096:
-                self.cache[key] = hit
+            if len(self.cache) >= 4096:
+                self.cache.clear()
+            self.cache[key] = hit
         return hit
 
     def advance(self, mode, x, u, duration, substep, detect=True):
         """Advance until ``duration`` or the mode's event; return (tau, x, ts, xs)."""
         m = self.modes
         b = m.drift(mode, u)
-        nsub = max(1, int(np.ceil(duration / substep - 1e-9)))
-        h = duration / nsub
-        Phi, Gam = self.propagator(mode, h)
+        # whole sub-steps of one length (their propagator is reused across intervals and
+        # calls), then the remainder
+        if duration <= substep:
+            steps = [duration]
+        else:
+            nfull = int(np.floor(duration / substep * (1 + 1e-12)))
+            rest = duration - nfull * substep
+            steps = [substep] * nfull + ([rest] if rest > 1e-12 * duration else [])
+            if rest <= 1e-12 * duration:  # absorb the rounding into the last step
+                steps[-1] = duration - (nfull - 1) * substep
         ts, xs = [], []
         xa, ta = x, 0.0
         ga = m.monitor(mode, xa, u)
-        for _ in range(nsub):
+        for h in steps:
+            Phi, Gam = self.propagator(mode, h)
             xb = Phi @ xa + Gam @ b
             tb = ta + h
             gb = m.monitor(mode, xb, u)
@@ -204,6 +213,21 @@ class _ExactFlow:
             xs.append(xb)
             xa, ta, ga = xb, tb, gb
         return None, xa, ts, xs
+
+
+_FLOWS = {}
+
+
+def _shared_flow(modes):
+    """An :class:`_ExactFlow` for these mode matrices, kept between calls (its cache of
+    propagators then serves repeated simulations of one plant, as in shooting)."""
+    key = (modes.A.tobytes(), modes.B.tobytes(), modes.vel, modes.gain, modes.fc, modes.fs)
+    flow = _FLOWS.get(key)
+    if flow is None:
+        if len(_FLOWS) >= 8:
+            _FLOWS.pop(next(iter(_FLOWS)))
+        flow = _FLOWS[key] = _ExactFlow(modes)
+    return flow
 
 
 class _IvpFlow:
@@ -312,7 +336,7 @@ def simulate_friction(sys, time, inputs, friction=None, initial_state=0, *, x0=N
     modes = _Modes(plant.A, plant.B, A0, B0, vel, plant.input_gain, friction.coulomb,
                    friction.static)
     if method == "exact":
-        flow = _ExactFlow(modes)
+        flow = _shared_flow(modes)
     elif method == "ivp":
         flow = _IvpFlow(modes)
     else:

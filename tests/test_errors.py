@@ -75,3 +75,54 @@ def test_discrete_plant_refused(sys):
 def test_unknown_solver(sys):
     with pytest.raises(cf.SolverError, match="unknown LP solver"):
         _design(sys, solver="gurobi")
+
+
+@pytest.mark.parametrize("kw, match", [
+    (dict(tf_rtol=0), "tf_rtol must be positive"),
+    (dict(tf_rtol=-1e-7), "tf_rtol must be positive"),
+    (dict(velocity_epsilon=-1e-6), "velocity_epsilon must be positive"),
+    (dict(breakaway_margin=np.nan), "breakaway_margin must be finite"),
+    (dict(desensitize=""), "desensitize is empty"),
+    (dict(desensitize=3), "desensitize must be a parameter name"),
+    (dict(positive="yes"), "positive must be True or False"),
+    (dict(umin=10), "umin = 10 > 0 with friction"),
+    (dict(num_samples=10**8), "use num_samples <="),
+])
+def test_bad_settings(sys, kw, match):
+    with pytest.raises(cf.CtrlfricError, match=match):
+        _design(sys, **kw)
+
+
+def test_both_spellings_of_a_state_is_a_type_error(sys):
+    with pytest.raises(TypeError, match="not both"):
+        cf.design_rest_to_rest(sys, [0.1, 0.1, 0, 0], xf=[0.1, 0.1, 0, 0], umax=500)
+
+
+def test_range_robustness_needs_numbers():
+    with pytest.raises(cf.ModelError, match="factors must be numbers"):
+        cf.RangeRobustness("k", ("a", "b"), 0.01)
+    with pytest.raises(cf.ModelError, match="parameter must be"):
+        cf.RangeRobustness(3, (0.9, 1.1), 0.01)
+
+
+def test_two_dimensional_masses_refused():
+    with pytest.raises(cf.ModelError, match="flat list"):
+        cf.mass_spring_chain([[1, 2], [3, 4]], 1e3)
+
+
+def test_input_in_a_position_row_refused():
+    A = np.zeros((4, 4))
+    A[:2, 2:] = np.eye(2)
+    with pytest.raises(cf.NonCollocatedError, match="position row"):
+        cf.design_rest_to_rest(ct.ss(A, [[1], [0], [0], [0]], np.eye(4), 0), [1, 1, 0, 0],
+                               umax=1)
+
+
+def test_refine_needs_a_design():
+    with pytest.raises(cf.CtrlfricError, match="DesignResult"):
+        cf.refine(None)
+
+
+def test_solver_name_checked_before_any_work(sys):
+    with pytest.raises(cf.SolverError, match="choose one of"):
+        _design(sys, solver="simplex")

@@ -89,3 +89,21 @@ def test_residual_energy_closed_form():
     assert cf.residual_energy(chain, [0.1, 0, 0, 1], [0, 0, 0, 0]) == pytest.approx(1.02)
     # rigid translation stores nothing in the spring
     assert cf.residual_energy(chain, [0.3, 0.3, 0, 0], [0, 0, 0, 0]) == pytest.approx(0.0)
+
+
+def test_touching_stick_between_substeps_is_found():
+    # issue 9: a velocity that reaches zero and recovers within one event sub-step.
+    # The input is the equivalent input of an earlier (faulty) design of this plant,
+    # stored in tests/data; solve_ivp (DOP853 with events) is the reference.
+    data = np.load(__file__.replace("test_simulate.py", "data/missed_stick.npz"))
+    sys = cf.mass_spring_chain([0.148472, 1.884972], 151200.902)
+    fr = cf.Friction(2.697512, 1.521909)
+    exact = cf.simulate_friction(sys, data["time"], data["u"], fr)
+    ivp = cf.simulate_friction(sys, data["time"], data["u"], fr, method="ivp")
+    assert [k for _, k in ivp.events][:2] == ["stick", "breakaway"]
+    assert [k for _, k in exact.events] == [k for _, k in ivp.events]
+    np.testing.assert_allclose([t for t, _ in exact.events], [t for t, _ in ivp.events],
+                               atol=1e-9)
+    np.testing.assert_allclose(exact.final_state, ivp.final_state, rtol=0, atol=1e-9)
+    # the body does not reach its target: the stick costs 4e-5 m of a 5.2 mm move
+    assert abs(exact.final_state[0] - 5.213512991973134e-3) > 1e-5

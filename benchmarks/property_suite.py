@@ -1,0 +1,79 @@
+"""The property suite at full size: hundreds of random chains, counted.
+
+Run: ``python benchmarks/property_suite.py --cases 300`` (about 10 minutes on a
+2-core machine).  Draws chains like ``tests/test_property.py`` but larger (1 to
+6 masses, N = 60 to 400), checks every answer against the independent
+references of ``tests/oracles.py`` and prints the counts: verified, unverified
+(returned with ``success=False``: honest, but no design), wrong successes,
+refusals (justified, or false when the reference LP solves the problem),
+crashes and seconds.  ``--show`` prints every case that is not verified.
+"""
+
+import argparse
+import os
+import sys
+import time
+from collections import Counter
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
+
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+
+from oracles import classify, refusal_is_false, rigid_time  # noqa: E402
+from test_property import cases  # noqa: E402
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--cases", type=int, default=300)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--show", action="store_true")
+    parser.add_argument("--progress", action="store_true", help="one line per case")
+    args = parser.parse_args()
+    counts = Counter()
+    seconds = []
+    shown = []
+
+    @settings(max_examples=args.cases, deadline=None, database=None, derandomize=False,
+              suppress_health_check=list(HealthCheck))
+    @given(cases(max_masses=6, samples=(60, 400)))
+    def run(case):
+        t0 = time.perf_counter()
+        outcome, detail, res = classify(case)
+        seconds.append(time.perf_counter() - t0)
+        if outcome == "refused":
+            tf = refusal_is_false(case, rigid_time(case))
+            outcome = "false refusal" if tf is not None else "justified refusal"
+            if tf is not None:
+                detail += f" (reference LP feasible at {tf:.4g} s)"
+        counts[outcome] += 1
+        if outcome != "verified":
+            shown.append((outcome, case, detail))
+        if args.progress:
+            print(f"{sum(counts.values()):4d} {outcome:<18} {seconds[-1]:7.2f} s  "
+                  f"n={len(case.masses)} N={case.num_samples} d={case.distance:.3g} "
+                  f"{'friction' if case.friction else 'frictionless'}"
+                  f"{' positive' if case.positive else ''}"
+                  f"{' desensitized' if case.desensitize else ''}", flush=True)
+
+    import random
+
+    random.seed(args.seed)
+    started = time.perf_counter()
+    run()
+    total = time.perf_counter() - started
+    solvable = counts["verified"] + counts["unverified"] + counts["false refusal"] \
+        + counts["wrong"]
+    print(f"cases {sum(counts.values())}  verified {counts['verified']}  "
+          f"unverified {counts['unverified']}  wrong successes {counts['wrong']}  "
+          f"refusals {counts['justified refusal'] + counts['false refusal']} "
+          f"(false {counts['false refusal']}, {100 * counts['false refusal'] / max(solvable, 1):.1f} "
+          f"% of solvable)  crashes {counts['crash']}  seconds {total:.0f} "
+          f"(per design: median {sorted(seconds)[len(seconds) // 2]:.2f}, max {max(seconds):.1f})")
+    if args.show:
+        for outcome, case, detail in shown:
+            print(f"{outcome}: {case}\n    {detail}")
+
+
+if __name__ == "__main__":
+    main()

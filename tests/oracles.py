@@ -1,0 +1,225 @@
+"""Independent references for the property suite.
+
+Nothing here uses ctrlfric's LP, verification or plant analysis: the chain
+matrices are built from the masses and springs, the input is propagated with
+this module's own matrix exponentials, and the reference LP is the paper's
+dense (condensed, Eqs. 7 and 12) program solved by ``scipy.optimize.linprog``
+(HiGHS), with the velocity also kept positive at points between the samples.
+Only the nonlinear check uses ctrlfric's ``simulate_friction``, with the
+independent ``method='ivp'`` integrator (solve_ivp, DOP853).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import expm
+from scipy.optimize import linprog
+
+import ctrlfric as cf
+
+
+@dataclass
+class Case:
+    """One random manoeuvre."""
+
+    masses: list
+    springs: list
+    dampers: list
+    actuated: int
+    distance: float
+    umax: float
+    static: float
+    coulomb: float
+    positive: bool
+    desensitize: str | None
+    num_samples: int
+
+    @property
+    def friction(self):
+        return cf.Friction(self.static, self.coulomb) if self.coulomb > 0 else None
+
+    def sys(self):
+        return cf.mass_spring_chain(self.masses, self.springs if len(self.masses) > 1 else [],
+                                    self.dampers if len(self.masses) > 1 else 0.0,
+                                    actuated=self.actuated)
+
+
+def chain_matrices(case):
+    """``A``, ``B`` of the chain with states ``[x; v]``, built from its parameters."""
+    m = np.asarray(case.masses, float)
+    n = m.size
+    K = np.zeros((n, n))
+    C = np.zeros((n, n))
+    for i in range(n - 1):
+        for mat, val in ((K, case.springs[i]), (C, case.dampers[i])):
+            mat[i, i] += val
+            mat[i + 1, i + 1] += val
+            mat[i, i + 1] -= val
+            mat[i + 1, i] -= val
+    A = np.zeros((2 * n, 2 * n))
+    A[:n, n:] = np.eye(n)
+    A[n:, :n] = -K / m[:, None]
+    A[n:, n:] = -C / m[:, None]
+    B = np.zeros(2 * n)
+    B[n + case.actuated] = 1.0 / m[case.actuated]
+    return A, B
+
+
+def _zoh(A, B, dt):
+    n = A.shape[0]
+    M = np.zeros((n + 1, n + 1))
+    M[:n, :n], M[:n, n] = A, B
+    E = expm(M * dt)
+    return E[:n, :n], E[:n, n]
+
+
+def propagate(A, B, time, u, bias):
+    """States at the grid from rest at 0 under ``u - bias`` held on each interval."""
+    x = np.zeros(A.shape[0])
+    out = [x]
+    for k, dt in enumerate(np.diff(time)):
+        Ad, Bd = _zoh(A, B, dt)
+        x = Ad @ x + Bd * (u[k] - bias)
+        out.append(x)
+    return np.column_stack(out)
+
+
+def velocity_between(A, B, time, u, states, bias, vel, points=8):
+    """Velocity of state ``vel`` at ``points - 1`` interior points of every interval."""
+    dts = np.diff(time)
+    out = np.empty((points - 1, dts.size))
+    for k, dt in enumerate(dts):
+        for j in range(1, points):
+            Ad, Bd = _zoh(A, B, dt * j / points)
+            out[j - 1, k] = Ad[vel] @ states[:, k] + Bd[vel] * (u[k] - bias)
+    return out
+
+
+def reference_feasible(case, tf, points=8, tol=1e-9):
+    """Does the dense LP at ``tf`` have an input that reaches the target?
+
+    Constraints (positive direction, mirrored as ctrlfric does): final state
+    (Eq. 7), frictional velocity ``>= eps`` at samples 2..N (Eq. 10) and
+    ``>= 0`` at ``points - 1`` points inside every interval, breakaway
+    (Eq. 11), bounds (Eq. 13 or 16).  Rows are scaled by the move length and
+    ``L / t_f``.  Returns the input or None.
+    """
+    A, B = chain_matrices(case)
+    n = len(case.masses)
+    N = case.num_samples
+    L = abs(case.distance)
+    vel = n + case.actuated
+    fc = case.coulomb
+    lo = 0.0 if case.positive else -case.umax
+    hi = case.umax
+    dt = tf / N
+    Ad, Bd = _zoh(A, B, dt)
+    # states after k steps are S[k] @ u + s[k] (from rest, bias -fc on every step)
+    S = np.zeros((N + 1, 2 * n, N))
+    s = np.zeros((N + 1, 2 * n))
+    for k in range(N):
+        S[k + 1] = Ad @ S[k]
+        S[k + 1][:, k] += Bd
+        s[k + 1] = Ad @ s[k] - Bd * fc
+    scale = np.r_[np.full(n, L), np.full(n, L / tf)]
+    target = np.r_[np.full(n, L), np.zeros(n)]
+    A_eq = S[N] / scale[:, None]
+    b_eq = (target - s[N]) / scale
+    rows, rhs = [], []
+    if case.friction is not None:
+        eps = 1e-6 * L / tf
+        for k in range(1, N):  # velocity at sample k >= eps
+            rows.append(-S[k][vel])
+            rhs.append(s[k][vel] - eps)
+        for j in range(1, points):
+            Aj, Bj = _zoh(A, B, dt * j / points)
+            for k in range(N):
+                row = Aj[vel] @ S[k]
+                row[k] += Bj[vel]
+                rows.append(-row)
+                rhs.append(Aj[vel] @ s[k] - Bj[vel] * fc)
+    bounds = [(lo, hi)] * N
+    if case.friction is not None:
+        bounds[0] = (max(lo, case.static * (1 + 1e-6)), hi)
+    A_ub = np.array(rows) / (L / tf) if rows else None
+    b_ub = np.array(rhs) / (L / tf) if rows else None
+    res = linprog(np.zeros(N), A_ub=A_ub, b_ub=b_ub, A_eq=A_eq, b_eq=b_eq, bounds=bounds,
+                  method="highs", options={"primal_feasibility_tolerance": tol})
+    return res.x if res.status == 0 else None
+
+
+def check_success(case, res):
+    """Reasons why a returned success is wrong (empty list: it is right)."""
+    A, B = chain_matrices(case)
+    n = len(case.masses)
+    L = abs(case.distance)
+    sign = np.sign(case.distance)
+    fr = case.friction
+    bias = sign * fr.coulomb if fr is not None else 0.0
+    x = propagate(A, B, res.time, res.inputs, bias)
+    target = np.r_[np.full(n, case.distance), np.zeros(n)]
+    scale = np.r_[np.full(n, L), np.full(n, L / res.tf)]
+    wrong = []
+    if np.max(np.abs(x[:, -1] - target) / scale) > 1e-6:
+        wrong.append("linear final state")
+    lo = 0.0 if case.positive else -case.umax
+    for u in (res.inputs, res.inputs_equivalent):
+        if np.max(sign * u) > case.umax * (1 + 1e-9) or np.min(sign * u) < lo - 1e-9 * case.umax:
+            wrong.append("input bounds")
+    if fr is None:
+        return wrong
+    vel = n + case.actuated
+    V = sign * velocity_between(A, B, res.time, res.inputs, x, bias, vel) / (L / res.tf)
+    if np.any(sign * x[vel, 1:-1] < 0):
+        wrong.append("negative velocity at a sample")
+    sliding = ~np.asarray(res.stuck)
+    if sliding.any() and V[:, sliding].min() < -1e-8:
+        wrong.append(f"sliding backwards between samples ({V[:, sliding].min():.2e} L/t_f)")
+    sim = cf.simulate_friction(res.sys, res.time, res.inputs_equivalent, fr, method="ivp")
+    limit = 1e-3 if res.stuck.any() else 1e-6
+    if np.max(np.abs(sim.final_state[:n] - case.distance)) > limit * L:
+        wrong.append(f"nonlinear final position "
+                     f"{np.max(np.abs(sim.final_state[:n] - case.distance)) / L:.2e} L")
+    v = sign * sim.states[vel]
+    back = np.sum(np.diff(sim.time) * np.maximum(0.0, -0.5 * (v[1:] + v[:-1]))) / L
+    if back > 1e-9:
+        wrong.append(f"backward travel {back:.2e} L")
+    return wrong
+
+
+def refusal_is_false(case, guess, probes=8):
+    """A refusal is false when the reference LP is feasible at some probed ``t_f``."""
+    for tf in guess * np.geomspace(1.0, 50.0, probes):
+        if reference_feasible(case, tf) is not None:
+            return float(tf)
+    return None
+
+
+def rigid_time(case):
+    """Rigid-body time of the move (a lower bound of the minimum time)."""
+    M = sum(case.masses)
+    accel = case.umax - case.coulomb
+    decel = case.coulomb + (0.0 if case.positive else case.umax)
+    return float(np.sqrt(2 * abs(case.distance) * M * (1 / accel + 1 / decel)))
+
+
+def classify(case):
+    """Run ctrlfric on ``case``: ('verified' | 'wrong' | 'refused' | 'crash', detail, result)."""
+    import warnings
+
+    sys = case.sys()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            res = cf.design_rest_to_rest(sys, cf.rigid_translation(sys, case.distance),
+                                         umax=case.umax, friction=case.friction,
+                                         positive=case.positive, num_samples=case.num_samples,
+                                         desensitize=case.desensitize)
+        except (cf.InfeasibleError, cf.SolverError) as err:
+            return "refused", str(err), None
+        except Exception as err:  # noqa: BLE001 - any other exception is a crash
+            return "crash", f"{type(err).__name__}: {err}", None
+    if not res.success:
+        return "unverified", res.message, res
+    wrong = check_success(case, res)
+    return ("wrong", "; ".join(wrong), res) if wrong else ("verified", "", res)

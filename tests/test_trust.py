@@ -1,0 +1,114 @@
+"""Cases from the reliability issue: false successes, false refusals, crashes.
+
+Every expected value here comes from outside the code under test: the minimum
+times are those of an independent dense LP (HiGHS) reported in the issue, and
+each design is checked with an own ZOH propagation and the solve_ivp simulator.
+"""
+
+import numpy as np
+import pytest
+from scipy.linalg import expm
+
+import ctrlfric as cf
+
+
+def _zoh_final(sys, t, u, bias, x0=None):
+    A, B = np.asarray(sys.A), np.asarray(sys.B).ravel()
+    n = A.shape[0]
+    M = np.zeros((n + 1, n + 1))
+    M[:n, :n], M[:n, n] = A, B
+    x = np.zeros(n) if x0 is None else np.asarray(x0, float)
+    for k, dt in enumerate(np.diff(t)):
+        E = expm(M * dt)
+        x = E[:n, :n] @ x + E[:n, n] * (u[k] - bias)
+    return x
+
+
+def _independently_verified(res, d, positive_friction=True):
+    target = cf.rigid_translation(res.sys, d)
+    bias = res.friction.coulomb * np.sign(d) if res.friction else 0.0
+    n = len(target) // 2
+    xf = _zoh_final(res.sys, res.time, res.inputs, bias)
+    assert np.max(np.abs(xf[:n] - target[:n])) <= 1e-6 * abs(d)
+    sim = cf.simulate_friction(res.sys, res.time, res.inputs_equivalent, res.friction,
+                               method="ivp")
+    tol = 1e-3 if res.stuck.any() else 1e-6
+    assert np.max(np.abs(sim.final_state[:n] - target[:n])) <= tol * abs(d)
+
+
+@pytest.mark.parametrize("positive, tf_reference", [(False, 0.094886), (True, 0.095236)])
+def test_paper_plant_one_micrometre_is_solved(two_mass, positive, tf_reference):
+    res = cf.design_rest_to_rest(two_mass.sys, cf.rigid_translation(two_mass.sys, 1e-6),
+                                 umax=500, friction=two_mass.friction, positive=positive)
+    assert res.success
+    # the independent dense LP found a solution at tf_reference: ctrlfric's minimum is
+    # no later (up to the sampled grids' difference, 1e-4 relative)
+    assert res.tf <= tf_reference * (1 + 1e-4)
+    _independently_verified(res, 1e-6)
+
+
+def test_frictionless_five_mass_chain_is_solved():
+    sys = cf.mass_spring_chain([0.484801, 54.290197, 0.311017, 4.929279, 0.28098],
+                               [232804.246, 5035.423, 672518.156, 200138.954])
+    d = 0.020092880057766806
+    with pytest.warns(cf.SamplingWarning, match="242.3 Hz"):  # N = 60 is coarse here
+        res = cf.design_rest_to_rest(sys, cf.rigid_translation(sys, d), umax=302.9087,
+                                     num_samples=60)
+    assert res.success and res.tf <= 0.189031 * (1 + 1e-4)
+    _independently_verified(res, d)
+
+
+def test_highs_with_desensitization_does_not_crash():
+    sys = cf.mass_spring_chain([4.261411, 1.940599, 0.391643], 132117.388)
+    d = 0.305054848081373
+    with pytest.warns(cf.SamplingWarning, match="num_samples >= 800"):
+        res = cf.design_rest_to_rest(sys, cf.rigid_translation(sys, d), umax=2.2726,
+                                     num_samples=200, solver="highs", desensitize="k")
+    assert res.success
+    _independently_verified(res, d)
+
+
+def test_backward_sliding_design_is_not_a_success():
+    # issue 9: a success whose body slid backwards between samples (1.4 % position error);
+    # now the intersample cuts keep it sliding forward, and what the sampled input still
+    # misses (a light body held by a constant input) is reported, never called verified
+    sys = cf.mass_spring_chain([0.884692, 9.795128, 36.869167], [458691.278, 276423.268])
+    d = 1.2774706703043447e-4
+    with pytest.warns(cf.VerificationWarning):
+        res = cf.design_rest_to_rest(sys, cf.rigid_translation(sys, d), umax=28.4992,
+                                     friction=cf.Friction(2.970173, 2.935457), num_samples=100)
+    sim = cf.simulate_friction(res.sys, res.time, res.inputs_equivalent, res.friction,
+                               method="ivp")
+    error = abs(sim.final_state[0] - d) / d
+    assert res.success is False and error > 1e-3
+    assert res.verification["nonlinear_backward_travel"] <= 1e-9
+
+
+def test_touching_stick_design_is_verified_on_the_ivp_simulator():
+    sys = cf.mass_spring_chain([0.148472, 1.884972], 151200.902)
+    d = 5.213512991973134e-3
+    res = cf.design_rest_to_rest(sys, cf.rigid_translation(sys, d), umax=4.6487,
+                                 friction=cf.Friction(2.697512, 1.521909), positive=True,
+                                 desensitize="k")
+    assert res.success
+    _independently_verified(res, d)
+
+
+def test_negative_move_in_scientific_notation_from_the_cli(capsys):
+    from ctrlfric.cli import main
+
+    code = main(["design", "--masses", "1", "1", "--springs", "1", "--umax", "1",
+                 "--distance", "-1e0", "--samples", "60", "--json"])
+    assert code == 0
+    capsys.readouterr()
+
+
+def test_cli_reports_infeasible_and_solver_failures_apart(capsys):
+    from ctrlfric.cli import main
+
+    code = main(["design", "--masses", "1", "1", "--springs", "1", "--umax", "1",
+                 "--distance", "1", "--samples", "40", "--positive"])
+    assert code == 4 and "no solution" in capsys.readouterr().err
+    code = main(["design", "--masses", "1", "1", "--springs", "1", "--umax", "-1",
+                 "--distance", "1"])
+    assert code == 2 and "error" in capsys.readouterr().err
