@@ -18,7 +18,6 @@ from collections import Counter
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
 
 from hypothesis import HealthCheck, given, settings  # noqa: E402
-
 from oracles import classify, refusal_is_false, rigid_time  # noqa: E402
 from test_property import cases  # noqa: E402
 
@@ -38,6 +37,8 @@ def main():
               suppress_health_check=list(HealthCheck))
     @given(cases(max_masses=6, samples=(60, 400)))
     def run(case):
+        if args.progress:
+            print(f"     {case}", flush=True)
         t0 = time.perf_counter()
         outcome, detail, res = classify(case)
         seconds.append(time.perf_counter() - t0)
@@ -67,8 +68,9 @@ def main():
     print(f"cases {sum(counts.values())}  verified {counts['verified']}  "
           f"unverified {counts['unverified']}  wrong successes {counts['wrong']}  "
           f"refusals {counts['justified refusal'] + counts['false refusal']} "
-          f"(false {counts['false refusal']}, {100 * counts['false refusal'] / max(solvable, 1):.1f} "
-          f"% of solvable)  crashes {counts['crash']}  seconds {total:.0f} "
+          f"(false {counts['false refusal']}, "
+          f"{100 * counts['false refusal'] / max(solvable, 1):.1f} % of solvable)  "
+          f"crashes {counts['crash']}  seconds {total:.0f} "
           f"(per design: median {sorted(seconds)[len(seconds) // 2]:.2f}, max {max(seconds):.1f})")
     if args.show:
         for outcome, case, detail in shown:

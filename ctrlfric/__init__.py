@@ -12,8 +12,15 @@ from .compare import PulseComparison, compare_pulse_designs
 from .design import design_rest_to_rest, rigid_translation
 from .energy import residual_energy
 from .equivalent import equivalent_control, stuck_intervals
-from .exceptions import (CtrlfricError, InfeasibleError, ModelError, NonCollocatedError,
-                         SamplingWarning, SolverError, VerificationWarning)
+from .exceptions import (
+                         CtrlfricError,
+                         InfeasibleError,
+                         ModelError,
+                         NonCollocatedError,
+                         SamplingWarning,
+                         SolverError,
+                         VerificationWarning,
+)
 from .friction import Friction
 from .pulses import PulseSequence
 from .refine import RefinedDesign, refine
@@ -21,8 +28,8 @@ from .result import DesignResult
 from .robust import RangeRobustness, RobustTradeoff, robust_tradeoff
 from .sensitivity import SensitivityModel, augment_sensitivity
 from .simulate import FrictionResponseData, simulate_friction
-from .switching import SwitchingMap, classify_region, switching_map
 from .sweep import residual_energy_plot, residual_energy_sweep
+from .switching import SwitchingMap, classify_region, switching_map
 
 __version__ = "0.1.0"
 

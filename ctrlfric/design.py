@@ -8,8 +8,8 @@ import numpy as np
 from .config import get
 from .equivalent import equivalent_control, stuck_intervals
 from .exceptions import CtrlfricError, InfeasibleError, ModelError, SamplingWarning, SolverError
-from .intersample import fastest_period, find_cuts
 from .friction import Friction
+from .intersample import fastest_period, find_cuts
 from .lp import RestToRestLP
 from .lpsolvers import SOLVERS
 from .plant import frictional_plant
@@ -122,14 +122,15 @@ MAX_CUT_ROUNDS = 8
 TF_MAX_FACTOR = 100.0
 
 
-def _search_with_cuts(lp, N, T, stuck_tolerance, rtol, coarse_samples, budget, tf_max):
+def _search_with_cuts(lp, N, T, stuck_tolerance, rtol, coarse_samples, budget, tf_max,
+                      deadline):
     """Minimum-time search, then cuts and searches again until no cut is violated.
 
     Returns the last :class:`~ctrlfric.search.MinimumTimeSearch`, the LPs
     solved in all and the number of cut rounds.
     """
     search = minimum_time(lp, N, T, rtol=rtol, coarse_samples=coarse_samples,
-                          max_lp_solves=budget, tf_max=tf_max)
+                          max_lp_solves=budget, tf_max=tf_max, deadline=deadline)
     solves, rounds = search.lp_solves, 0
     while rounds < MAX_CUT_ROUNDS:
         velocity, breakaway = find_cuts(lp, search.solution, stuck_tolerance)
@@ -142,7 +143,7 @@ def _search_with_cuts(lp, N, T, stuck_tolerance, rtol, coarse_samples, budget, t
                                   "while keeping the velocity positive between samples; "
                                   "raise max_lp_solves or num_samples")
         search = minimum_time(lp, N, search.tf, rtol=rtol, max_lp_solves=budget - solves,
-                              tf_max=tf_max, coarse=False)
+                              tf_max=tf_max, coarse=False, deadline=deadline)
         solves += search.lp_solves
     return search, solves, rounds
 
@@ -346,7 +347,8 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     stuck_tolerance = get("equivalent.stuck_tolerance") * length / T
     search, lp_solves, cut_rounds = _search_with_cuts(
         lp, N, T, stuck_tolerance, rtol, get("design.coarse_samples"),
-        get("design.max_lp_solves", max_lp_solves), TF_MAX_FACTOR * T)
+        get("design.max_lp_solves", max_lp_solves), TF_MAX_FACTOR * T,
+        started + get("design.max_seconds"))
     tf, solution = search.tf, search.solution
     _sampling_check(plant, tf, N)
     velocity = solution.states[plant.velocity_index]

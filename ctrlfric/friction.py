@@ -29,10 +29,10 @@ class Friction:
     >>> import ctrlfric as cf
     >>> cf.Friction(static=137, coulomb=111)
     Friction(static=137.0, coulomb=111.0)
-    >>> cf.Friction(static=100, coulomb=111)
+    >>> cf.Friction(static=100, coulomb=111)  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    ctrlfric.exceptions.ModelError: static friction (100.0) must be at least the Coulomb friction (111.0)
+    ctrlfric.exceptions.ModelError: static friction (100.0) must be at least the Coulomb ...
     """
 
     static: float

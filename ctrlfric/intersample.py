@@ -74,6 +74,10 @@ class IntersampleGrid:
         self.A, self.B = np.asarray(A, float), np.asarray(B, float)
         self.vel = int(velocity_index)
         self.period = fastest_period(self.A)
+        n = self.B.size
+        self._aug = np.zeros((n + 1, n + 1))  # [[A, B], [0, 0]]: exp gives (Phi, Gamma)
+        self._aug[:n, :n] = self.A
+        self._aug[:n, n] = self.B
         self._cache = {}
 
     def rows(self, dt, points):
@@ -82,10 +86,7 @@ class IntersampleGrid:
         hit = self._cache.get(key)
         if hit is None:
             n = self.B.size
-            aug = np.zeros((n + 1, n + 1))
-            aug[:n, :n] = self.A
-            aug[:n, n] = self.B
-            step = expm(aug * (dt / points))
+            step = expm(self._aug * (dt / points))
             c = np.empty((points - 1, n))
             g = np.empty(points - 1)
             E = step.copy()
@@ -104,10 +105,7 @@ class IntersampleGrid:
         hit = self._cache.get(key)
         if hit is None:
             n = self.B.size
-            aug = np.zeros((n + 1, n + 1))
-            aug[:n, :n] = self.A
-            aug[:n, n] = self.B
-            E = expm(aug * (dt * fraction))
+            E = expm(self._aug * (dt * fraction))
             hit = (E[self.vel, :n], E[self.vel, n])
             if len(self._cache) > 4096:
                 self._cache.clear()

@@ -87,7 +87,7 @@ class SolverCache:
 
 
 def _same_pattern(p, q):
-    return all(a.shape == b.shape and np.array_equal(a, b) for a, b in zip(p, q))
+    return all(a.shape == b.shape and np.array_equal(a, b) for a, b in zip(p, q, strict=True))
 
 
 def _solve_clarabel(lp, tol, polish=True, cache=None):

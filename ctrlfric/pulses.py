@@ -186,7 +186,6 @@ class PulseSequence:
         if u.size != t.size - 1:
             raise CtrlfricError("values must have one entry per interval of time")
         tol = rtol * max(abs(umin), abs(umax))
-        levels = {"max": umax, "min": umin, "off": 0.0}
         cls_ = []
         for v in u:
             if abs(v) <= tol:
@@ -266,10 +265,11 @@ class PulseSequence:
         >>> p.without_transitions().switch_times
         array([1., 3.])
         """
-        amps = [0.0 if k == TRANSITION else a for a, k in zip(self.amplitudes, self.kinds)]
+        amps = [0.0 if k == TRANSITION else a for a, k in zip(self.amplitudes, self.kinds,
+                                                                   strict=True)]
         kinds = [OFF if k == TRANSITION else k for k in self.kinds]
         bps, out_a, out_k = [self.breakpoints[0]], [], []
-        for a, k, end in zip(amps, kinds, self.breakpoints[1:]):
+        for a, k, end in zip(amps, kinds, self.breakpoints[1:], strict=True):
             if out_k and k == OFF and out_k[-1] == OFF:
                 bps[-1] = end
             else:

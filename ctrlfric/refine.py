@@ -47,7 +47,7 @@ from scipy.optimize import OptimizeResult, least_squares, minimize
 
 from .config import get
 from .exceptions import CtrlfricError
-from .pulses import BANG, COMPENSATION, OFF, TRANSITION, PulseSequence
+from .pulses import BANG, COMPENSATION, OFF, PulseSequence
 from .result import DesignResult
 from .simulate import simulate_friction
 from .verify import acceptance_thresholds, backward_travel
@@ -322,7 +322,6 @@ class _LinearModel:
             E = expm(self.aug * max(dur, 0.0))
             Phi.append(E[:nx, :nx])
             x = E[:nx, :nx] @ x + E[:nx, nx] * ai
-        tf = float(np.sum(d))
         Jb = np.empty((nx, d.size))
         after = np.eye(nx)  # e^{A (t_f - b_i)}: the segments after boundary i
         for i in range(d.size - 2, -1, -1):  # boundary i between segment i and i + 1
@@ -352,7 +351,7 @@ class _LinearModel:
 def _newton(model, levels, d, tf_scale, budget, max_iter, tol):
     """Gauss-Newton on the terminal conditions (least-norm steps), durations kept >= 0."""
     it = 0
-    for it in range(1, max_iter + 1):
+    for it in range(1, max_iter + 1):  # noqa: B007 - the count is returned
         budget.check()
         r, J = model.residual(levels, d, tf_scale)
         if np.max(np.abs(r)) < tol:

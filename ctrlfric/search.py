@@ -30,6 +30,7 @@ it is tried again up to three times, each ``rtol t_f`` higher; ``lower``
 then shows the wider bracket.
 """
 
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -86,14 +87,20 @@ class _Point:
 class _Counter:
     """Evaluate ``g`` and ``dg/dt_f`` by a reach LP, within a budget of solves."""
 
-    def __init__(self, lp, budget):
+    def __init__(self, lp, budget, deadline=None):
         self.lp, self.budget, self.count, self.history = lp, budget, 0, []
+        self.deadline = deadline
 
     def _spend(self):
         if self.count >= self.budget:
             raise InfeasibleError(f"the minimum-time search used its budget of "
                                   f"{self.budget} LPs without converging; raise "
                                   "max_lp_solves or loosen tf_rtol")
+        if self.deadline is not None and time.perf_counter() > self.deadline:
+            raise SolverError(f"the minimum-time search stopped at its time limit after "
+                              f"{self.count} LPs (ctrlfric.config 'design.max_seconds'); "
+                              "the LP solver is struggling with this plant: try "
+                              "solver='highs' or a different num_samples")
         self.count += 1
 
     def __call__(self, tf, N):
@@ -329,7 +336,7 @@ def sample_ladder(num_samples, coarse_samples):
 
 
 def minimum_time(lp, num_samples, guess, *, rtol=1e-7, coarse_samples=48,
-                 max_lp_solves=80, tf_max=None, coarse=True):
+                 max_lp_solves=80, tf_max=None, coarse=True, deadline=None):
     """Smallest final time at which the sampled LP reaches the final state.
 
     Parameters
@@ -348,6 +355,9 @@ def minimum_time(lp, num_samples, guess, *, rtol=1e-7, coarse_samples=48,
         Budget of LP solves.
     tf_max : float, optional
         The search gives up above this final time (default ``100 guess``).
+    deadline : float, optional
+        ``time.perf_counter()`` value after which no further LP is started
+        (a :class:`SolverError` says so).
     coarse : bool
         Run the coarse (and intermediate) grids first; False starts at
         ``num_samples`` from ``guess`` (a search again after cuts were
@@ -374,12 +384,19 @@ def minimum_time(lp, num_samples, guess, *, rtol=1e-7, coarse_samples=48,
     >>> round(search.tf, 3), search.lower < search.tf
     (4.218, True)
     """
-    g = _Counter(lp, max_lp_solves)
+    g = _Counter(lp, max_lp_solves, deadline)
     tf_max = 100.0 * guess if tf_max is None else tf_max
     *levels, final = sample_ladder(num_samples, coarse_samples) if coarse else [num_samples]
     start = guess
-    for N, step_tol in zip(levels, LEVEL_STEP_TOL):
-        start = _estimate_root(g, N, start, step_tol, tf_max)
+    for N, step_tol in zip(levels, LEVEL_STEP_TOL[:len(levels)], strict=True):
+        try:
+            start = _estimate_root(g, N, start, step_tol, tf_max)
+        except (InfeasibleError, SolverError) as err:
+            if g.count >= g.budget or "time limit" in str(err):
+                raise
+            # a grid too coarse for the plant (its sample interval spans a fast mode, so
+            # the sampled velocity constraints conflict) says nothing about the fine grid
+            continue
     lower, tf, solution = _certified_root(g, final, start, rtol, tf_max)
     return MinimumTimeSearch(tf=tf, lower=lower, solution=solution, lp_solves=g.count,
                              history=g.history)

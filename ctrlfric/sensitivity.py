@@ -289,7 +289,7 @@ def augment_sensitivity(model, parameters, order=1, eliminate_rigid_body=None):
         if p[0] == "m" and not eliminate_rigid_body:
             free.append(nx + i * size)  # centre-of-mass position: fixed by the move
     if order == 2:
-        for i, (p, A1, B1, A2, B2) in enumerate(rows):
+        for i, (_, A1, _B1, A2, B2) in enumerate(rows):
             put(len(rows) + i, A2, 2 * A1, B2, s1_index=i)
             names_out += block_names("d2", p, "2")
             blocks.append((p + "''", size))

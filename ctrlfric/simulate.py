@@ -174,7 +174,9 @@ class _ExactFlow:
             gb = m.monitor(mode, xb, u)
 
             def at(tau, xa=xa):
-                P, G = self.propagator(mode, tau) if tau > 0 else (np.eye(self.nx), 0 * Gam)
+                if tau <= 0:
+                    return xa
+                P, G = self.propagator(mode, tau)
                 return P @ xa + G @ b
 
             def g(tau):

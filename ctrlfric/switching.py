@@ -50,7 +50,8 @@ def _point(args):
     sys, friction, umax, d, num_samples, desensitize = args
     res = design_rest_to_rest(sys, rigid_translation(sys, d), umax=umax, friction=friction,
                               positive=True, num_samples=num_samples, desensitize=desensitize)
-    return (res.tf, res.pulses.without_transitions().switch_times, classify_region(res), res.success, res.lp_solves,
+    return (res.tf, res.pulses.without_transitions().switch_times, classify_region(res),
+            res.success, res.lp_solves,
             res.design_seconds)
 
 

@@ -73,6 +73,19 @@ def _zoh(A, B, dt):
     return E[:n, :n], E[:n, n]
 
 
+def _condensed(A, B, dt, N, fc):
+    """States after k steps as ``S[k] @ u + s[k]`` (from rest, bias ``-fc`` every step)."""
+    Ad, Bd = _zoh(A, B, dt)
+    n = A.shape[0]
+    S = np.zeros((N + 1, n, N))
+    s = np.zeros((N + 1, n))
+    for k in range(N):
+        S[k + 1] = Ad @ S[k]
+        S[k + 1][:, k] += Bd
+        s[k + 1] = Ad @ s[k] - Bd * fc
+    return S, s
+
+
 def propagate(A, B, time, u, bias):
     """States at the grid from rest at 0 under ``u - bias`` held on each interval."""
     x = np.zeros(A.shape[0])
@@ -99,7 +112,8 @@ def reference_feasible(case, tf, points=8, tol=1e-9):
     """Does the dense LP at ``tf`` have an input that reaches the target?
 
     Constraints (positive direction, mirrored as ctrlfric does): final state
-    (Eq. 7), frictional velocity ``>= eps`` at samples 2..N (Eq. 10) and
+    (Eq. 7) and, for ``desensitize='k'``, its derivative in ``log k``
+    (central differences), frictional velocity ``>= eps`` at samples 2..N (Eq. 10) and
     ``>= 0`` at ``points - 1`` points inside every interval, breakaway
     (Eq. 11), bounds (Eq. 13 or 16).  Rows are scaled by the move length and
     ``L / t_f``.  Returns the input or None.
@@ -113,18 +127,22 @@ def reference_feasible(case, tf, points=8, tol=1e-9):
     lo = 0.0 if case.positive else -case.umax
     hi = case.umax
     dt = tf / N
-    Ad, Bd = _zoh(A, B, dt)
-    # states after k steps are S[k] @ u + s[k] (from rest, bias -fc on every step)
-    S = np.zeros((N + 1, 2 * n, N))
-    s = np.zeros((N + 1, 2 * n))
-    for k in range(N):
-        S[k + 1] = Ad @ S[k]
-        S[k + 1][:, k] += Bd
-        s[k + 1] = Ad @ s[k] - Bd * fc
+    S, s = _condensed(A, B, dt, N, fc)
     scale = np.r_[np.full(n, L), np.full(n, L / tf)]
     target = np.r_[np.full(n, L), np.zeros(n)]
     A_eq = S[N] / scale[:, None]
     b_eq = (target - s[N]) / scale
+    if case.desensitize == "k":  # d x(t_f) / d log k = 0, by central differences in log k
+        h = 1e-4
+        ends = []
+        for f in (1 + h, 1 - h):
+            scaled = Case(**{**case.__dict__, "springs": [f * k for k in case.springs]})
+            Sf, sf = _condensed(*chain_matrices(scaled), dt, N, fc)
+            ends.append((Sf[N], sf[N]))
+        dS = (ends[0][0] - ends[1][0]) / (2 * h)
+        ds = (ends[0][1] - ends[1][1]) / (2 * h)
+        A_eq = np.vstack([A_eq, dS / scale[:, None]])
+        b_eq = np.r_[b_eq, -ds / scale]
     rows, rhs = [], []
     if case.friction is not None:
         eps = 1e-6 * L / tf

@@ -7,7 +7,6 @@ large one and prints the counts.
 import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-
 from oracles import Case, classify, refusal_is_false, rigid_time
 
 settings.register_profile("ci", max_examples=30, deadline=None, derandomize=True,

@@ -134,7 +134,8 @@ def test_switching_map_regions_in_order(two_mass):
     assert m.success.all()
     assert m.regions == ["I", "I", "II", "III", "III"]
     # Region I and III designs are two positive pulses: three interior switches
-    assert all(len(s) == 3 for s, r in zip(m.switch_times, m.regions) if r != "II")
+    assert all(len(s) == 3 for s, r in zip(m.switch_times, m.regions, strict=True)
+               if r != "II")
     assert np.all(np.diff(m.tf) > 0)  # t_f grows with the displacement (Figure 10)
     assert m.plot() is not None and "Region" not in m.table()
 

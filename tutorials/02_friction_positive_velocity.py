@@ -9,7 +9,6 @@
 
 # %%
 import matplotlib.pyplot as plt
-import numpy as np
 
 import ctrlfric as cf
 

@@ -38,4 +38,5 @@ print("exact: ", ref.switch_times, ref.tf)
 #
 # 1. Refine the positive-pulse design of tutorial 4. How does the residual
 #    energy of the stick-slip simulation change?
-# 2. Why is the refined `t_f` never larger than the LP's?
+# 2. Why is the refined `t_f` never larger than the LP's (for designs that never
+#    stick), and why may it be smaller only by about one sample per switch?
