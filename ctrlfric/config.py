@@ -30,7 +30,7 @@ _BUILTIN = {
     "design.solver_tol": 1e-10,  # absolute tolerance on scaled LP rows (search LPs)
     "design.exact_solver_tol": 1e-12,  # the same for the LP that gives the design
     "design.coarse_samples": 48,  # samples of the coarse pre-search
-    "design.max_lp_solves": 80,
+    "design.max_lp_solves": 200,
     "design.max_seconds": 60.0,  # no LP is started after this wall time (SolverError)
     "design.max_lp_bytes": 4 * 2**30,  # refuse LPs whose estimated solver memory is larger
     # equivalent control (Eq. 15)

@@ -206,7 +206,7 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     breakaway_margin : float, optional
         ``eps`` of Eq. (11) relative to ``max|u|``; default 1e-6.
     max_lp_solves : int, optional
-        Budget of LP solves for the search (default 80).
+        Budget of LP solves for the search, cut rounds included (default 200).
     desensitize : str or list of str, optional
         Parameters to be insensitive to (Section 5): ``'k'`` (every spring,
         as in the paper), ``'k1'``, ``'m2'``, ``'c1'`` or a comma-separated
@@ -381,6 +381,7 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
         direction=direction, search=search, lp_solves=lp_solves,
         design_seconds=design_seconds, verify_seconds=verify_seconds,
         verification=verification, solver=solver, solver_status=solution.solver_status,
-        tf_lower=search.lower, velocity_epsilon=lp.velocity_floor, sensitivity=sensitivity,
+        tf_lower=search.lower, tf_certified=bool(tf - search.lower <= 1.01 * rtol * tf),
+        velocity_epsilon=lp.velocity_floor, sensitivity=sensitivity,
         robust=robust,
         sensitivity_states=sensitivity_states)

@@ -63,8 +63,9 @@ from .lpsolvers import LinearProgram, SolverCache, solve_lp
 __all__ = ["RestToRestLP", "SampledSolution"]
 
 ELASTIC_PENALTY = 1e3
-#: the exact LP counts as solved when its slack sigma <= tol (scaled rows)
-EXACT_TOLERANCE = 1e-9
+#: the exact LP counts as solved when its slack sigma <= tol (scaled rows); its solution
+#: is then checked independently to 1e-6 (ctrlfric.verify)
+EXACT_TOLERANCE = 1e-8
 #: relative step in t_f of the forward difference of the LP rows (dphi/dt_f)
 DERIVATIVE_STEP = 1e-7
 

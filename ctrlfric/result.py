@@ -45,6 +45,16 @@ class DesignResult(OptimizeResult):
         Interior switch times of :attr:`pulses`.
     lp_solves : int
         LPs solved (search and final exact LP).
+    tf_lower : float
+        Largest final time shown infeasible: the sampled minimum lies in
+        ``[tf_lower, tf]``.
+    tf_certified : bool
+        ``tf - tf_lower <= tf_rtol * tf``; False when solver trouble or the
+        LP budget left a wider bracket (``tf`` is then a verified, feasible
+        time, not certified minimal to ``tf_rtol``).
+    cut_rounds : int
+        Rounds of intersample-velocity and breakaway cuts added to the LP
+        (:mod:`ctrlfric.intersample`).
     design_seconds, verify_seconds : float
         Wall time of the design and of its verification.
     final_state_error : float
@@ -125,7 +135,9 @@ class DesignResult(OptimizeResult):
         v = self.verification
         lines = [
             f"rest-to-rest design: {'verified' if self.success else 'FAILED verification'}",
-            f"  t_f = {self.tf:.6f} s   (N = {self.num_samples}, dt = {self.dt:.3e} s)",
+            f"  t_f = {self.tf:.6f} s   (N = {self.num_samples}, dt = {self.dt:.3e} s)"
+            + ("" if self.get("tf_certified", True) else
+               f"   minimum only bracketed: >= {self.tf_lower:.6f} s"),
             f"  LP solves = {self.lp_solves}, design time = {self.design_seconds:.3f} s "
             f"({self.solver})",
             "  switch times (s): " + ", ".join(f"{t:.5f}" for t in self.switch_times),

@@ -225,7 +225,13 @@ def _certified_root(g, N, start, rtol, tf_max):
     bracket, previous, x = _Bracket(), None, start
     shrink = []
     for _ in range(100):
-        p = g(x, N)
+        try:
+            p = g(x, N)
+        except SolverError as err:
+            if bracket.lo is None:
+                raise
+            # numerical trouble just above a certified lower point: exact LPs take over
+            return _exact_bracket(g, N, bracket.lo.tf, [(x, err)], rtol, tf_max)
         bracket.add(p)
         est = _newton_estimate(p, bracket, previous)
         lo = bracket.lo
@@ -310,8 +316,16 @@ def _exact_bracket(g, N, lower, misses, rtol, tf_max):
         else:
             hi = sol
     while (hi.tf - lo) > 0.95 * rtol * hi.tf:
+        if g.count + 2 > g.budget:
+            break  # out of LPs: the verified hi stands, MinimumTimeSearch.lower shows the gap
         mid = 0.5 * (lo + hi.tf)
-        sol = g.exact(mid, N)
+        for _ in range(3):
+            sol = g.exact(mid, N)
+            if not isinstance(sol, Exception) or getattr(sol, "slack", None) is not None:
+                break
+            mid += 0.25 * (hi.tf - mid)  # a solver failure is no evidence: move up
+        if isinstance(sol, Exception) and getattr(sol, "slack", None) is None:
+            break  # the bracket stays wider than rtol; MinimumTimeSearch.lower shows it
         if isinstance(sol, Exception):
             lo = mid
         else:
