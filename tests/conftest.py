@@ -8,7 +8,10 @@ import ctrlfric as cf  # noqa: E402
 
 @pytest.fixture(autouse=True)
 def _close_figures_and_reset():
-    yield
+    # refinement budgets are wall time: a loaded test machine must not change results,
+    # so tests that do not set one get a generous budget
+    with cf.config.use(**{"refine.max_seconds": 120.0}):
+        yield
     import matplotlib.pyplot as plt
 
     plt.close("all")
