@@ -143,7 +143,8 @@ def _search_with_cuts(lp, N, T, stuck_tolerance, rtol, coarse_samples, budget, t
                                   "while keeping the velocity positive between samples; "
                                   "raise max_lp_solves or num_samples")
         search = minimum_time(lp, N, search.tf, rtol=rtol, max_lp_solves=budget - solves,
-                              tf_max=tf_max, coarse=False, deadline=deadline)
+                              tf_max=tf_max, coarse=False, deadline=deadline,
+                              lower=search.lower)
         solves += search.lp_solves
     return search, solves, rounds
 

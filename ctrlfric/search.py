@@ -47,6 +47,8 @@ HI_OFFSET = 0.3
 MAX_EXACT_RETRIES = 3
 #: relative Newton step at which the coarse and intermediate grids stop
 LEVEL_STEP_TOL = (1e-3, 1e-5)
+#: steps back towards the last usable point when a reach LP cannot hold the velocity
+MAX_RETREATS = 6
 #: smallest N that uses an intermediate grid
 INTERMEDIATE_FROM = 1000
 
@@ -216,7 +218,7 @@ def _estimate_root(g, N, start, step_tol, tf_max):
                           f"grid near {x:.6g} s")
 
 
-def _certified_root(g, N, start, rtol, tf_max):
+def _certified_root(g, N, start, rtol, tf_max, floor=None):
     """Bracket the root on the grid ``N``: ``lo`` a reach LP with ``phi < 1``,
     ``hi`` an exact LP solution, ``hi - lo <= rtol hi``.
 
@@ -224,6 +226,7 @@ def _certified_root(g, N, start, rtol, tf_max):
     """
     bracket, previous, x = _Bracket(), None, start
     shrink = []
+    retreats = 0
     for _ in range(100):
         try:
             p = g(x, N)
@@ -232,8 +235,20 @@ def _certified_root(g, N, start, rtol, tf_max):
                 raise
             # numerical trouble just above a certified lower point: exact LPs take over
             return _exact_bracket(g, N, bracket.lo.tf, [(x, err)], rtol, tf_max)
+        except InfeasibleError:
+            # the velocity cannot be kept positive at this t_f (its sample interval is too
+            # long for a fast mode): step back towards the last point that could
+            if previous is None or retreats >= MAX_RETREATS or g.count >= g.budget:
+                raise
+            retreats += 1
+            x = 0.5 * (x + previous.tf)
+            continue
         bracket.add(p)
         est = _newton_estimate(p, bracket, previous)
+        if floor is not None and est < floor:
+            # the reach value points below a final time already shown infeasible (before
+            # cuts were added, say): it misleads here, exact LPs take over from that floor
+            return _exact_bracket(g, N, floor, [(floor, _Known())], rtol, tf_max)
         lo = bracket.lo
         # t_f above the root where phi exceeds 1 by EXACT_MARGIN (phi's slope from p)
         slope = p.solution.dphi_dtf
@@ -269,6 +284,10 @@ def _certified_root(g, N, start, rtol, tf_max):
     raise InfeasibleError(f"could not bracket the minimum time near {x:.6g} s (N = {N})")
 
 
+class _Known(InfeasibleError):
+    """A final time known to be infeasible from an earlier search (no slack recorded)."""
+
+
 #: growth of the step above the last miss while no exact LP has succeeded
 EXACT_GROWTH = 4.0
 
@@ -286,7 +305,9 @@ def _exact_bracket(g, N, lower, misses, rtol, tf_max):
     lo = lower
     slacks = []
     for t, err in misses:
-        if isinstance(err, InfeasibleError) and getattr(err, "slack", None) is not None:
+        if isinstance(err, _Known):
+            lo = max(lo, t)
+        elif isinstance(err, InfeasibleError) and getattr(err, "slack", None) is not None:
             lo = max(lo, t)
             slacks.append((t, err.slack))
     top = max(t for t, _ in misses)
@@ -350,7 +371,7 @@ def sample_ladder(num_samples, coarse_samples):
 
 
 def minimum_time(lp, num_samples, guess, *, rtol=1e-7, coarse_samples=48,
-                 max_lp_solves=80, tf_max=None, coarse=True, deadline=None):
+                 max_lp_solves=80, tf_max=None, coarse=True, deadline=None, lower=None):
     """Smallest final time at which the sampled LP reaches the final state.
 
     Parameters
@@ -369,6 +390,11 @@ def minimum_time(lp, num_samples, guess, *, rtol=1e-7, coarse_samples=48,
         Budget of LP solves.
     tf_max : float, optional
         The search gives up above this final time (default ``100 guess``).
+    lower : float, optional
+        A final time already known to be infeasible (the previous search's
+        lower bound when cut rows were added since: cuts only remove inputs).
+        When the reach LPs point below it, exact LPs close the bracket from
+        there.
     deadline : float, optional
         ``time.perf_counter()`` value after which no further LP is started
         (a :class:`SolverError` says so).
@@ -411,6 +437,6 @@ def minimum_time(lp, num_samples, guess, *, rtol=1e-7, coarse_samples=48,
             # a grid too coarse for the plant (its sample interval spans a fast mode, so
             # the sampled velocity constraints conflict) says nothing about the fine grid
             continue
-    lower, tf, solution = _certified_root(g, final, start, rtol, tf_max)
+    lower, tf, solution = _certified_root(g, final, start, rtol, tf_max, floor=lower)
     return MinimumTimeSearch(tf=tf, lower=lower, solution=solution, lp_solves=g.count,
                              history=g.history)
