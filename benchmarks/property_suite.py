@@ -1,12 +1,16 @@
 """The property suite at full size: hundreds of random chains, counted.
 
-Run: ``python benchmarks/property_suite.py --cases 300`` (about 10 minutes on a
-2-core machine).  Draws chains like ``tests/test_property.py`` but larger (1 to
-6 masses, N = 60 to 400), checks every answer against the independent
+Run: ``python benchmarks/property_suite.py --cases 300``.  Draws chains like
+``tests/test_property.py`` but larger (1 to 6 masses, N = 60 to 400; set
+``--max-masses`` and ``--samples MIN MAX``), checks every answer against the independent
 references of ``tests/oracles.py`` and prints the counts: verified, unverified
 (returned with ``success=False``: honest, but no design), wrong successes,
 refusals (justified, or false when the reference LP solves the problem),
-crashes and seconds.  ``--show`` prints every case that is not verified.
+crashes and seconds.  ``--show`` prints every case that is not verified,
+``--progress`` one line per case.  Six-mass chains with 1000:1 mass and
+stiffness ratios are slow: a design that struggles may use its whole time
+limit (``design.max_seconds``, 60 s) and the references add dense LPs and a
+solve_ivp simulation per case, so 300 such cases take hours on 2 cores.
 """
 
 import argparse
@@ -28,6 +32,8 @@ def main():
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--show", action="store_true")
     parser.add_argument("--progress", action="store_true", help="one line per case")
+    parser.add_argument("--max-masses", type=int, default=6)
+    parser.add_argument("--samples", type=int, nargs=2, default=(60, 400), metavar=("MIN", "MAX"))
     args = parser.parse_args()
     counts = Counter()
     seconds = []
@@ -35,7 +41,7 @@ def main():
 
     @settings(max_examples=args.cases, deadline=None, database=None, derandomize=False,
               suppress_health_check=list(HealthCheck))
-    @given(cases(max_masses=6, samples=(60, 400)))
+    @given(cases(max_masses=args.max_masses, samples=tuple(args.samples)))
     def run(case):
         if args.progress:
             print(f"     {case}", flush=True)
