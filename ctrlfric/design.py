@@ -170,10 +170,12 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
 
     The input is sampled on ``N`` equal intervals (zero-order hold).  With
     friction, the frictional body's velocity is kept at least ``eps`` at the
-    samples (Eq. 10), which makes the friction the constant bias ``f_c`` of
-    Eq. (4); the first input breaks the body away (Eq. 11).  Without friction
-    the same call solves the classic time-optimal LP.  The smallest ``t_f`` is
-    searched with ``N`` fixed.
+    samples (Eq. 10) and at least ``eps`` between them wherever it slides
+    (cut rows, :mod:`ctrlfric.intersample`), which makes the friction the
+    constant bias ``f_c`` of Eq. (4); the first input breaks the body away
+    (Eq. 11), and so does every input that restarts it after stiction.
+    Without friction the same call solves the classic time-optimal LP.  The
+    smallest ``t_f`` is searched with ``N`` fixed.
 
     Parameters
     ----------
@@ -203,7 +205,8 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
         solution is clean bang-bang).
     velocity_epsilon : float, optional
         ``eps`` of Eq. (10) relative to ``L / T`` (``L`` the move length,
-        ``T`` the rigid-body time); default 1e-6.
+        ``T`` the larger of the rigid-body time and half the slowest mode's
+        period); default 1e-6.
     breakaway_margin : float, optional
         ``eps`` of Eq. (11) relative to ``max|u|``; default 1e-6.
     max_lp_solves : int, optional
@@ -233,24 +236,52 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
         of the returned input (independently propagated) is 1e-8 of the
         move length or less whatever its size (4e-11 to 2e-8 measured on the
         paper's designs with N up to 3200).
-        ``success`` is False (with a :class:`VerificationWarning`) when the
-        independent checks fail.
+        ``success`` is False (with a :class:`VerificationWarning`) when any
+        independent check misses its threshold (listed in
+        :func:`ctrlfric.verify.verify_input`: ``1e-6 L`` in the stick-slip
+        simulation, ``1e-3 L`` for designs that hold the body stuck).
+        ``tf_certified`` is False when solver trouble or the LP budget left
+        the minimum bracketed more widely than ``tf_rtol`` (``tf_lower``).
 
     Raises
     ------
     ModelError, NonCollocatedError
         Bad plant or friction.
     CtrlfricError
-        Bad bounds, states or sample count; ``umax`` not above the static
-        friction.
+        Bad bounds, states, settings or sample count (also one whose LP
+        would not fit in ``design.max_lp_bytes``); ``umax`` not above the
+        static friction; ``umin > 0`` with friction.
+    TypeError
+        A state given under both of its names (``final_state`` and ``xf``).
     InfeasibleError
-        No final time in the searched range reaches the target.
+        No final time up to 100 ``T`` reaches the target (the message says
+        what was tried), or the LP budget ran out.
+    SolverError
+        Unknown solver, or the LP solvers failed (Clarabel, then HiGHS), or
+        ``design.max_seconds`` passed.
+
+    Warns
+    -----
+    SamplingWarning
+        The sample interval exceeds half the fastest mode's period.
+    VerificationWarning
+        The design failed its verification (``success`` is False).
 
     Notes
     -----
     A move in the negative direction is solved as the mirrored positive move.
     Where the LP holds the body at ``eps`` (stiction) the equivalent input of
     Eq. (15) is formed; it is the input that the nonlinear verification runs.
+    The input is switched off there only when the spring force stays within
+    ``(1 - 1e-3) f_s`` over the whole interval (``equivalent.hold_margin``;
+    the paper warns that switching off near the bound lets the body move),
+    and the LP input is kept where the body comes to rest within an
+    interval.
+
+    After the search, :func:`ctrlfric.intersample.find_cuts` checks the
+    solution between samples; violated points and weak restarts become LP
+    rows and the minimum time is searched again from the last lower bound
+    (up to 8 rounds).
 
     Examples
     --------

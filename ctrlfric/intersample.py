@@ -54,7 +54,13 @@ def fastest_period(A):
 
 
 def points_per_interval(dt, period):
-    """Sub-sample points that resolve ``period`` on an interval ``dt`` (and whether capped)."""
+    """Sub-sample points that resolve ``period`` on an interval ``dt`` (and whether capped).
+
+    Examples
+    --------
+    >>> points_per_interval(0.01, 1.0), points_per_interval(0.01, 0.001)
+    ((16, False), (160, False))
+    """
     want = MIN_POINTS if not np.isfinite(period) else int(np.ceil(POINTS_PER_PERIOD * dt / period))
     return int(min(max(want, MIN_POINTS), MAX_POINTS)), want > MAX_POINTS
 
@@ -68,6 +74,14 @@ class IntersampleGrid:
         Continuous-time plant (``B`` of shape ``(n,)``).
     velocity_index : int
         Row of the frictional velocity.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> grid = IntersampleGrid(np.array([[0.0, 1.0], [0.0, 0.0]]), np.array([0.0, 1.0]), 1)
+    >>> c, g = grid.rows(1.0, 4)  # a unit mass: v(tau) = v_k + tau u_k
+    >>> c[:, 1], g
+    (array([1., 1., 1.]), array([0.25, 0.5 , 0.75]))
     """
 
     def __init__(self, A, B, velocity_index):
@@ -157,6 +171,13 @@ class CutSet:
     breakaway : set of int
         Samples ``k`` at which the body leaves stiction: the force on it is
         kept ``>= f_s`` plus the breakaway margin.
+
+    Examples
+    --------
+    >>> cuts = CutSet(16)
+    >>> cuts.velocity.add((3, 0.5)); cuts.breakaway.add(7)
+    >>> len(cuts)
+    2
     """
 
     points: int
@@ -190,6 +211,17 @@ def find_cuts(lp, solution, stuck_tolerance):
         ``-STUCK_DIP * stuck_tolerance`` counts.  The cut keeps ``v >= eps`` there.
     breakaway : list of int
         Samples where the body leaves stiction with a force below ``f_s``.
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> from ctrlfric.lp import RestToRestLP
+    >>> plant = cf.plant.frictional_plant(cf.mass_spring_chain([1.0], []))
+    >>> lp = RestToRestLP(plant, [0, 0], [1, 0], -2, 2, coulomb=0.5, static=0.6,
+    ...                   time_scale=2.0, velocity_epsilon=1e-6, breakaway_margin=1e-6)
+    >>> sol = lp.solve(2.0, 20, exact=True)
+    >>> find_cuts(lp, sol, 1e-4)  # a bang-bang push of one body: nothing to cut
+    ([], [])
     """
     if not lp.frictional:
         return [], []

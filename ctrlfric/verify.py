@@ -39,6 +39,14 @@ def propagate_zoh(plant, time, inputs, initial_state, bias=0.0):
     Returns
     -------
     ndarray, shape (nstates, N + 1)
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> plant = cf.plant.frictional_plant(cf.mass_spring_chain([2.0], []))
+    >>> propagate_zoh(plant, [0.0, 1.0], [3.0], [0, 0], bias=1.0)  # (3 - 1) / 2 m/s^2
+    array([[0. , 0.5],
+           [0. , 1. ]])
     """
     nx = plant.nstates
     aug = np.zeros((nx + 1, nx + 1))
@@ -78,6 +86,15 @@ def intersample_velocity(plant, time, inputs, states, bias=0.0, points=None):
     -------
     ndarray, shape (points - 1, N)
         Velocity of the frictional body at ``t_k + j dt_k / points``.
+
+    Examples
+    --------
+    >>> import numpy as np, ctrlfric as cf
+    >>> plant = cf.plant.frictional_plant(cf.mass_spring_chain([1.0], []))
+    >>> t, u = np.array([0.0, 1.0]), np.array([2.0])
+    >>> x = propagate_zoh(plant, t, u, [0, 0])
+    >>> intersample_velocity(plant, t, u, x, points=4)[:, 0]  # v = 2 tau
+    array([0.5, 1. , 1.5])
     """
     nx = plant.nstates
     aug = np.zeros((nx + 1, nx + 1))
@@ -213,6 +230,19 @@ def verify_input(plant, sys, friction, time, raw_inputs, equivalent_inputs,
       model error is 5e-6 to 6e-5 L on the paper's stiction designs at
       N = 400 and up to 3.5e-4 L at N = 120 (it falls as ``1 / N^2``):
       1e-6 cannot be met by a sampled design with stiction.
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> res = cf.design_rest_to_rest(cf.mass_spring_chain([1, 1], 1.0), [1, 1, 0, 0],
+    ...                              umax=1, num_samples=60)
+    >>> args = (res.plant, res.sys, None, res.time)
+    >>> verify_input(*args, res.inputs, res.inputs_equivalent, res.initial_state,
+    ...              res.final_state, res.umin, res.umax)["failures"]
+    []
+    >>> verify_input(*args, 0.99 * res.inputs, 0.99 * res.inputs_equivalent,
+    ...              res.initial_state, res.final_state, res.umin, res.umax)["passed"]
+    False
     """
     x0 = np.asarray(initial_state, float)
     xf = np.asarray(final_state, float)
