@@ -27,6 +27,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg import expm
 
+from .equivalent import stuck_intervals
+
 __all__ = ["IntersampleGrid", "CutSet", "find_cuts", "fastest_period"]
 
 #: sub-sample points per period of the fastest mode
@@ -230,9 +232,8 @@ def find_cuts(lp, solution, stuck_tolerance):
     cuts = lp.cut_set(N, dt)
     x = solution.states
     u = solution.inputs
-    v = x[lp.plant.velocity_index]
-    low = v <= lp.velocity_floor + stuck_tolerance
-    stuck = low[:-1] & low[1:]  # held by static friction in the equivalent input
+    # held by static friction in the equivalent input (the rule of the design)
+    stuck, _ = stuck_intervals(x[lp.plant.velocity_index], lp.velocity_floor, stuck_tolerance)
     least_v, where = lp.intersample.minima(x, u, lp.coulomb, dt, cuts.points)
     # a sliding body must not even touch zero (at v = 0 static friction may hold it): it
     # keeps half the floor eps of Eq. (10) between samples, the cut row restores eps; a
@@ -244,8 +245,7 @@ def find_cuts(lp, solution, stuck_tolerance):
     velocity = [c for c in velocity if c not in cuts.velocity]
     # the body leaves stiction at k (stuck on k - 1, sliding on k): Eq. (11) again
     force = lp.plant.applied_force(x[:, :-1], u)
-    need = lp.static + lp.breakaway_margin * lp.input_scale
-    leaving = np.flatnonzero(stuck[:-1] & ~stuck[1:] & ~low[2:]) + 1
+    leaving = np.flatnonzero(stuck[:-1] & ~stuck[1:]) + 1
     breakaway = [int(k) for k in leaving
-                 if force[k] < need * (1 - 1e-9) and int(k) not in cuts.breakaway]
+                 if force[k] < lp.breakaway_force * (1 - 1e-9) and int(k) not in cuts.breakaway]
     return velocity, breakaway

@@ -169,12 +169,14 @@ class RestToRestLP:
         self.time_scale = time_scale
         self.velocity_floor = velocity_epsilon * length / time_scale
         self.frictional = coulomb is not None
-        self.breakaway_margin = breakaway_margin
+        #: force that breaks the body away: f_s plus the margin of Eq. (11)
+        self.breakaway_force = (static + breakaway_margin * self.input_scale
+                                if self.frictional else None)
         self.breakaway = None
         v0 = self.x0[plant.velocity_index]
         if self.frictional and v0 == 0.0:
             spring0 = plant.applied_force(self.x0, 0.0)
-            self.breakaway = static + breakaway_margin * self.input_scale - spring0
+            self.breakaway = self.breakaway_force - spring0
             if self.breakaway > self.umax:
                 raise InfeasibleError(
                     f"the first input must exceed {self.breakaway:g} to break the "
@@ -233,9 +235,8 @@ class RestToRestLP:
         for k, fraction in sorted(cuts.velocity):  # v >= eps
             c, g = self.intersample.row_at(tf / N, fraction)
             add(k, c * D / Dv, g * s / Dv, (g * self.coulomb + floor) / Dv)
-        need = self.static + self.breakaway_margin * s if self.frictional else 0.0
         for k in sorted(cuts.breakaway):
-            add(k, plant.A[vel] * D / (plant.input_gain * s), 1.0, need / s)
+            add(k, plant.A[vel] * D / (plant.input_gain * s), 1.0, self.breakaway_force / s)
         # elastic like the final rows: a cut may be missed by the slack sigma, so the
         # reach LP always has an answer and the exact LP (sigma = 0) enforces every cut
         m = len(rhs)
