@@ -149,16 +149,23 @@ def _search_with_cuts(lp, N, T, stuck_tolerance, rtol, coarse_samples, budget, t
     return search, solves, rounds
 
 
-def _sampling_check(plant, tf, N):
-    """Warn when the sample interval exceeds half the fastest mode's period."""
+def _sampling_hint(plant, tf, N):
+    """What to say when the sample interval at ``tf`` exceeds half the fastest period."""
     n = plant.physical_states or plant.nstates
     period = fastest_period(plant.A[:n, :n])
-    if np.isfinite(period) and tf / N > 0.5 * period:
-        need = int(np.ceil(4 * tf / period))
-        warnings.warn(f"the sample interval {tf / N:.3g} s is longer than half the period of "
-                      f"the plant's fastest mode ({1 / period:.4g} Hz, period {period:.3g} s): "
-                      f"the input cannot shape that mode; num_samples >= {need} resolves it",
-                      SamplingWarning, stacklevel=3)
+    if not (np.isfinite(period) and tf / N > 0.5 * period):
+        return ""
+    need = int(np.ceil(4 * tf / period))
+    return (f"the sample interval {tf / N:.3g} s is longer than half the period of the "
+            f"plant's fastest mode ({1 / period:.4g} Hz, period {period:.3g} s): the input "
+            f"cannot shape that mode; num_samples >= {need} resolves it")
+
+
+def _sampling_check(plant, tf, N):
+    """Warn when the sample interval exceeds half the fastest mode's period."""
+    hint = _sampling_hint(plant, tf, N)
+    if hint:
+        warnings.warn(hint, SamplingWarning, stacklevel=3)
 
 
 def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=None,
@@ -377,10 +384,16 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
                       exact_tol=get("design.exact_solver_tol"))
     _check_size(lp, N)
     stuck_tolerance = get("equivalent.stuck_tolerance") * length / T
-    search, lp_solves, cut_rounds = _search_with_cuts(
-        lp, N, T, stuck_tolerance, rtol, get("design.coarse_samples"),
-        get("design.max_lp_solves", max_lp_solves), TF_MAX_FACTOR * T,
-        started + get("design.max_seconds"))
+    try:
+        search, lp_solves, cut_rounds = _search_with_cuts(
+            lp, N, T, stuck_tolerance, rtol, get("design.coarse_samples"),
+            get("design.max_lp_solves", max_lp_solves), TF_MAX_FACTOR * T,
+            started + get("design.max_seconds"))
+    except (InfeasibleError, SolverError) as err:
+        hint = _sampling_hint(plant, T, N)
+        if hint:
+            raise type(err)(f"{err}; {hint}") from None
+        raise
     tf, solution = search.tf, search.solution
     _sampling_check(plant, tf, N)
     velocity = solution.states[plant.velocity_index]
