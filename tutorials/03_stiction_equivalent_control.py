@@ -5,7 +5,10 @@
 # while: it is really stuck, and the LP input compensates Coulomb friction
 # and the spring force.  Coulomb friction does not act on a stuck body, so the
 # equivalent input subtracts it, and where static friction alone holds the
-# body the input can be switched off (Eq. 15).
+# body the input can be switched off (Eq. 15).  ctrlfric switches it off only
+# where the spring force stays inside `(1 - 1e-3) f_s` over the whole sample
+# interval: near the bound a slight change of friction would let the body move
+# (the paper's own caution).
 
 # %%
 import matplotlib.pyplot as plt

@@ -6,7 +6,16 @@
 # moves the LP holds the body at `eps` for a while, compensating friction and
 # spring force.  The body is really stuck then, so Coulomb friction does not
 # act: {func}`ctrlfric.equivalent_control` removes it and switches the input
-# off where static friction alone holds the body (Eq. 15).
+# off where static friction alone holds the body (Eq. 15), with a margin: only
+# where the spring force stays within `(1 - 1e-3) f_s` over the whole sample
+# interval (the paper warns that switching off near the bound lets the body
+# move).  Just before the body breaks away again the input therefore keeps
+# holding it for a sample or two.
+#
+# Eq. (10) holds the velocity at the samples only; the design also keeps it
+# positive between them, and requires a force above `f_s` wherever the body
+# restarts after sticking (Eq. 11 again): {mod}`ctrlfric.intersample` finds
+# the points the LP violates and the search runs again with them as rows.
 
 # %%
 import numpy as np
