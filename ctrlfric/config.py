@@ -41,7 +41,7 @@ _BUILTIN = {
     # verification
     "verify.linear_rtol": 1e-6,  # final-state error of the ZOH propagation (scaled)
     "verify.position_rtol": 1e-6,  # nonlinear final position error / L (sliding designs)
-    "verify.energy_rtol": 1e-10,  # nonlinear residual energy / (1/2 M (L/t_f)^2)
+    "verify.energy_rtol": 1e-10,  # residual energy / (1/2 M (L/t_f)^2), times 1 + (w t_f)^2
     "verify.stiction_position_rtol": 1e-3,  # the same for designs that hold the body stuck
     "verify.stiction_energy_rtol": 1e-5,
     "verify.backward_rtol": 1e-9,  # stick-slip backward travel / L

@@ -222,9 +222,12 @@ def verify_input(plant, sys, friction, time, raw_inputs, equivalent_inputs,
       the fastest mode), and backward travel in the stick-slip simulation
       ``<= 1e-9 L``;
     * nonlinear final position error ``<= 1e-6 L`` and residual energy
-      ``<= 1e-10`` of ``1/2 M_tot (L / t_f)^2`` (measured: at most 3e-8 L
+      ``<= 1e-10 (1 + w_max^2 t_f^2)`` of ``1/2 M_tot (L / t_f)^2``
+      (``w_max`` the fastest natural frequency: a position error stores
+      spring energy in proportion to the stiffness; measured: at most 3e-8 L
       and 2e-14 on the paper's sliding designs); for a design that holds
-      the body stuck on some interval, ``<= 1e-3 L`` and ``<= 1e-5``.  The
+      the body stuck on some interval, ``<= 1e-3 L`` and ``1e-5`` in place
+      of ``1e-10``.  The
       LP models a held body as creeping at ``eps`` under an input that is
       constant on each interval while the spring force changes, and that
       model error is 5e-6 to 6e-5 L on the paper's stiction designs at
@@ -292,7 +295,11 @@ def verify_input(plant, sys, friction, time, raw_inputs, equivalent_inputs,
             ("backward travel", backward, limits["backward_rtol"]),
         ]
     if energy_ratio is not None:
-        checks.append(("residual energy ratio", energy_ratio, limits["energy_rtol"]))
+        # spring energy of a position error grows with the stiffness: the limit of the
+        # ratio grows with (w_max t_f)^2, like the energy of an error at the other limits
+        w2 = float(np.max(np.linalg.eigvals(np.linalg.solve(plant.M, plant.K)).real))
+        checks.append(("residual energy ratio", energy_ratio,
+                       limits["energy_rtol"] * (1.0 + max(w2, 0.0) * tf ** 2)))
     failures = [f"{name} {value:.2e} > {limit:.0e}" for name, value, limit in checks
                 if not value <= limit]
     return {
