@@ -40,6 +40,7 @@ def test_one_sample_off_fails(paper_designs):
     raw[k] = eq[k] = 0.0
     v = _check(res, raw, eq)
     assert not v["passed"] and v["nonlinear_position_error"] > 1e-3
+    assert any("residual energy ratio" in f for f in v["failures"])
 
 
 def test_backward_sliding_between_samples_fails():
