@@ -39,6 +39,8 @@ MIN_POINTS, MAX_POINTS = 16, 256
 #: samples (the input is constant while the spring force changes, a dip that grows as
 #: dt^2); the nonlinear body is held still there, and a deeper dip is cut
 STUCK_DIP = 10.0
+#: fractions of an interval cut together with its slowest point
+SPREAD = (0.25, 0.5, 0.75)
 
 
 def fastest_period(A):
@@ -241,8 +243,11 @@ def find_cuts(lp, solution, stuck_tolerance):
     # beyond the stuck tolerance matters
     least = np.where(stuck, -STUCK_DIP * stuck_tolerance, 0.5 * lp.velocity_floor)
     bad = np.flatnonzero((least_v < least) & (where > 0) & (where < 1))
-    velocity = [(int(k), round(float(where[k]), 9)) for k in bad]
-    velocity = [c for c in velocity if c not in cuts.velocity]
+    # the slowest point, and fixed points across the interval: the slowest point moves
+    # a little with t_f, and a creeping body would otherwise need a round per move
+    velocity = [(int(k), round(float(f), 9)) for k in bad
+                for f in (where[k], *SPREAD)]
+    velocity = list(dict.fromkeys(c for c in velocity if c not in cuts.velocity))
     # the body leaves stiction at k (stuck on k - 1, sliding on k): Eq. (11) again
     force = lp.plant.applied_force(x[:, :-1], u)
     leaving = np.flatnonzero(stuck[:-1] & ~stuck[1:]) + 1

@@ -314,13 +314,21 @@ def _exact_bracket(g, N, lower, misses, rtol, tf_max):
     step = max(10 * rtol, 1e-6)
     hi = None
     last = misses[-1][1]
+    def secant():
+        """Root of the slack from the two latest misses (a convex decreasing slack: the
+        secant undershoots, so aim a little above it), or None."""
+        if len(slacks) < 2:
+            return None
+        (t1, s1), (t2, s2) = sorted(slacks)[-2:]
+        if not (s1 > s2 > 0 and t2 > t1):
+            return None
+        return max((t2 + s2 * (t2 - t1) / (s1 - s2)) * (1 + 0.5 * rtol), t2 * (1 + rtol))
+
     while hi is None:
         est = top * (1 + step)
-        if len(slacks) >= 2:
-            (t1, s1), (t2, s2) = slacks[-2:]
-            if s1 > s2 > 0 and t2 > t1:  # a convex decreasing slack: the secant undershoots
-                root = t2 + s2 * (t2 - t1) / (s1 - s2)
-                est = min(est, max(root * (1 + 0.5 * rtol), t2 * (1 + rtol)))
+        guess = secant()
+        if guess is not None:
+            est = min(est, guess)
         if est > tf_max:
             raise InfeasibleError(
                 f"the target cannot be reached with t_f up to {tf_max:.4g} s (N = {N}): "
@@ -340,6 +348,9 @@ def _exact_bracket(g, N, lower, misses, rtol, tf_max):
         if g.count + 2 > g.budget:
             break  # out of LPs: the verified hi stands, MinimumTimeSearch.lower shows the gap
         mid = 0.5 * (lo + hi.tf)
+        guess = secant()
+        if guess is not None and lo < guess < hi.tf:
+            mid = guess
         for _ in range(3):
             sol = g.exact(mid, N)
             if not isinstance(sol, Exception) or getattr(sol, "slack", None) is not None:
@@ -349,6 +360,7 @@ def _exact_bracket(g, N, lower, misses, rtol, tf_max):
             break  # the bracket stays wider than rtol; MinimumTimeSearch.lower shows it
         if isinstance(sol, Exception):
             lo = mid
+            slacks.append((mid, sol.slack))
         else:
             hi = sol
     return lo, hi.tf, hi

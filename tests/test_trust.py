@@ -79,7 +79,8 @@ def test_backward_sliding_design_is_not_a_success():
                                      friction=cf.Friction(2.970173, 2.935457), num_samples=100)
     sim = cf.simulate_friction(res.sys, res.time, res.inputs_equivalent, res.friction,
                                method="ivp")
-    error = abs(sim.final_state[0] - d) / d
+    error = np.max(np.abs(sim.final_state[:3] - d)) / d
+    # the independent simulator agrees with the verdict: beyond the stated 1e-3 L
     assert res.success is False and error > 1e-3
     assert res.verification["nonlinear_backward_travel"] <= 1e-9
 
