@@ -276,7 +276,9 @@ def _certified_root(g, N, start, rtol, tf_max, floor=None):
         est = _inside(est, bracket, 0.1 * rtol * x)
         if est > tf_max:
             raise InfeasibleError(f"the target cannot be reached with t_f up to "
-                                  f"{tf_max:.4g} s (N = {N})")
+                                  f"{tf_max:.4g} s (N = {N}, {g.count} LPs); raise "
+                                  "num_samples, or check the input bounds, the friction "
+                                  "and the final state")
         if not bracket.closed and est < 1e-9 * tf_max:
             raise InfeasibleError("the manoeuvre appears feasible at any final time; "
                                   "check that initial_state and final_state differ")
