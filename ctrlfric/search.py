@@ -290,6 +290,11 @@ class _Known(InfeasibleError):
     """A final time known to be infeasible from an earlier search (no slack recorded)."""
 
 
+def _slack(outcome):
+    """The slack of an exact LP's miss (evidence of infeasibility), else None."""
+    return getattr(outcome, "slack", None) if isinstance(outcome, InfeasibleError) else None
+
+
 #: growth of the step above the last miss while no exact LP has succeeded
 EXACT_GROWTH = 4.0
 
@@ -309,13 +314,14 @@ def _exact_bracket(g, N, lower, misses, rtol, tf_max):
     for t, err in misses:
         if isinstance(err, _Known):
             lo = max(lo, t)
-        elif isinstance(err, InfeasibleError) and getattr(err, "slack", None) is not None:
+        elif _slack(err) is not None:
             lo = max(lo, t)
-            slacks.append((t, err.slack))
+            slacks.append((t, _slack(err)))
     top = max(t for t, _ in misses)
     step = max(10 * rtol, 1e-6)
     hi = None
     last = misses[-1][1]
+
     def secant():
         """Root of the slack from the two latest misses (a convex decreasing slack: the
         secant undershoots, so aim a little above it), or None."""
@@ -340,9 +346,9 @@ def _exact_bracket(g, N, lower, misses, rtol, tf_max):
         if isinstance(sol, Exception):
             last = sol
             top = est
-            if isinstance(sol, InfeasibleError) and getattr(sol, "slack", None) is not None:
+            if _slack(sol) is not None:
                 lo = max(lo, est)
-                slacks.append((est, sol.slack))
+                slacks.append((est, _slack(sol)))
             step *= EXACT_GROWTH
         else:
             hi = sol
@@ -355,14 +361,14 @@ def _exact_bracket(g, N, lower, misses, rtol, tf_max):
             mid = guess
         for _ in range(3):
             sol = g.exact(mid, N)
-            if not isinstance(sol, Exception) or getattr(sol, "slack", None) is not None:
+            if not isinstance(sol, Exception) or _slack(sol) is not None:
                 break
             mid += 0.25 * (hi.tf - mid)  # a solver failure is no evidence: move up
-        if isinstance(sol, Exception) and getattr(sol, "slack", None) is None:
+        if isinstance(sol, Exception) and _slack(sol) is None:
             break  # the bracket stays wider than rtol; MinimumTimeSearch.lower shows it
         if isinstance(sol, Exception):
             lo = mid
-            slacks.append((mid, sol.slack))
+            slacks.append((mid, _slack(sol)))
         else:
             hi = sol
     return lo, hi.tf, hi
