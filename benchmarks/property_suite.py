@@ -51,6 +51,8 @@ def main():
         if outcome == "refused":
             tf = refusal_is_false(case, rigid_time(case))
             outcome = "false refusal" if tf is not None else "justified refusal"
+            if tf is not None and "fastest mode" in detail:
+                outcome = "false refusal (coarse)"  # the message names the N that resolves it
             if tf is not None:
                 detail += f" (reference LP feasible at {tf:.4g} s)"
         counts[outcome] += 1
@@ -69,13 +71,14 @@ def main():
     started = time.perf_counter()
     run()
     total = time.perf_counter() - started
-    solvable = counts["verified"] + counts["unverified"] + counts["false refusal"] \
-        + counts["wrong"]
+    false = counts["false refusal"] + counts["false refusal (coarse)"]
+    solvable = counts["verified"] + counts["unverified"] + false + counts["wrong"]
     print(f"cases {sum(counts.values())}  verified {counts['verified']}  "
           f"unverified {counts['unverified']}  wrong successes {counts['wrong']}  "
-          f"refusals {counts['justified refusal'] + counts['false refusal']} "
-          f"(false {counts['false refusal']}, "
-          f"{100 * counts['false refusal'] / max(solvable, 1):.1f} % of solvable)  "
+          f"refusals {counts['justified refusal'] + false} (false {false}, "
+          f"{100 * false / max(solvable, 1):.1f} % of solvable; of them "
+          f"{counts['false refusal (coarse)']} at a sample interval above half the fastest "
+          f"period, whose message names the N that resolves it)  "
           f"crashes {counts['crash']}  seconds {total:.0f} "
           f"(per design: median {sorted(seconds)[len(seconds) // 2]:.2f}, max {max(seconds):.1f})")
     if args.show:

@@ -63,9 +63,10 @@ from .lpsolvers import LinearProgram, SolverCache, solve_lp
 __all__ = ["RestToRestLP", "SampledSolution"]
 
 ELASTIC_PENALTY = 1e3
-#: the exact LP counts as solved when its slack sigma <= tol (scaled rows); its solution
-#: is then checked independently to 1e-6 (ctrlfric.verify)
-EXACT_TOLERANCE = 1e-8
+#: the exact LP counts as solved when its slack sigma <= tol (scaled rows): above the
+#: interior-point method's accuracy floor on badly scaled chains (slacks of 1e-8 seen),
+#: and its solution is checked independently to 1e-6 (ctrlfric.verify)
+EXACT_TOLERANCE = 1e-7
 #: relative step in t_f of the forward difference of the LP rows (dphi/dt_f)
 DERIVATIVE_STEP = 1e-7
 

@@ -283,6 +283,8 @@ def _certified_root(g, N, start, rtol, tf_max, floor=None):
             raise InfeasibleError("the manoeuvre appears feasible at any final time; "
                                   "check that initial_state and final_state differ")
         previous, x = p, est
+    if bracket.lo is not None:  # the reach values never settled: exact LPs take over
+        return _exact_bracket(g, N, bracket.lo.tf, [(bracket.lo.tf, _Known())], rtol, tf_max)
     raise InfeasibleError(f"could not bracket the minimum time near {x:.6g} s (N = {N})")
 
 
