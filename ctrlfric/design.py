@@ -240,9 +240,10 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
         the LP that gives the input is solved to an absolute tolerance of
         1e-12 (the search LPs to 1e-10) on states scaled by ``L`` and
         ``L / T`` and inputs scaled by ``max|u|``, so the final-state error
-        of the returned input (independently propagated) is 1e-8 of the
-        move length or less whatever its size (4e-11 to 2e-8 measured on the
-        paper's designs with N up to 3200).
+        of the returned input (independently propagated) is typically 1e-10
+        to 1e-8 of the move length whatever its size, at most 3e-7 on the
+        paper's 24 designs at N = 400 (a desensitized design with cut rows);
+        the verification accepts up to 1e-6.
         ``success`` is False (with a :class:`VerificationWarning`) when any
         independent check misses its threshold (listed in
         :func:`ctrlfric.verify.verify_input`: ``1e-6 L`` in the stick-slip

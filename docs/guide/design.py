@@ -31,7 +31,8 @@ print(t.shape, y.shape, res.inputs[:3], res.switch_times)
 #
 # `tf` exceeds the sampled minimum by at most `tf_rtol * tf` (default 1e-7);
 # the final-state error of the returned input, propagated independently, is
-# about 1e-8 of the move.  The sampled minimum converges to the continuous one
+# typically 1e-10 to 1e-8 of the move (at most 3e-7 on the paper's designs; the
+# verification accepts 1e-6).  The sampled minimum converges to the continuous one
 # as `N` grows:
 
 # %%
