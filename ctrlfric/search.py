@@ -335,11 +335,13 @@ def _exact_bracket(g, N, lower, misses, rtol, tf_max):
         return max((t2 + s2 * (t2 - t1) / (s1 - s2)) * (1 + 0.5 * rtol), t2 * (1 + rtol))
 
     while hi is None:
-        est = top * (1 + step)
+        est = top * (1 + min(step, 1.0))  # at most doubling, up to tf_max itself
         guess = secant()
         if guess is not None:
             est = min(est, guess)
-        if est > tf_max:
+        if top < tf_max < est:
+            est = tf_max
+        elif est > tf_max:
             raise InfeasibleError(
                 f"the target cannot be reached with t_f up to {tf_max:.4g} s (N = {N}): "
                 f"{g.count} LPs tried, the exact LP missed at every t_f from {misses[0][0]:.6g} "
