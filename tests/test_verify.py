@@ -83,3 +83,17 @@ def test_thresholds_are_stated_in_config():
     d = cf.config.defaults
     assert d["verify.position_rtol"] == 1e-6 and d["verify.linear_rtol"] == 1e-6
     assert d["verify.stiction_position_rtol"] == 1e-3 and d["verify.backward_rtol"] == 1e-9
+
+
+def test_velocity_between_samples_check_fails_where_the_body_would_reverse(paper_designs):
+    # the 1 mm design holds the body on many intervals, where the LP's creeping body dips
+    # slightly below zero between samples (the nonlinear body is held still there).
+    # Judged as if the body slid everywhere (no stuck mask), the check must fire.
+    res = paper_designs[(0.001, False)]
+    held = _check(res, res.inputs, res.inputs_equivalent)
+    assert held["passed"]
+    slid = verify_input(res.plant, res.sys, res.friction, res.time, res.inputs,
+                        res.inputs_equivalent, res.initial_state, res.final_state, res.umin,
+                        res.umax, direction=res.direction, stuck=None)
+    assert slid["min_intersample_velocity"] < -1e-8
+    assert any("negative velocity between samples" in f for f in slid["failures"])
