@@ -58,15 +58,15 @@ def fastest_period(A):
 
 
 def points_per_interval(dt, period):
-    """Sub-sample points that resolve ``period`` on an interval ``dt`` (and whether capped).
+    """Sub-sample points that resolve ``period`` on an interval ``dt`` (at most ``MAX_POINTS``).
 
     Examples
     --------
     >>> points_per_interval(0.01, 1.0), points_per_interval(0.01, 0.001)
-    ((16, False), (160, False))
+    (16, 160)
     """
     want = MIN_POINTS if not np.isfinite(period) else int(np.ceil(POINTS_PER_PERIOD * dt / period))
-    return int(min(max(want, MIN_POINTS), MAX_POINTS)), want > MAX_POINTS
+    return int(min(max(want, MIN_POINTS), MAX_POINTS))
 
 
 class IntersampleGrid:

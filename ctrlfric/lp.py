@@ -196,7 +196,7 @@ class RestToRestLP:
     def cut_set(self, N, dt):
         """The :class:`~ctrlfric.intersample.CutSet` of ``N`` (made on first use at ``dt``)."""
         if N not in self.cuts:
-            points, _ = points_per_interval(dt, self.intersample.period)
+            points = points_per_interval(dt, self.intersample.period)
             self.cuts[N] = CutSet(points)
         return self.cuts[N]
 

@@ -204,16 +204,8 @@ def _sliding_structure(result):
             for j in range(k, end):
                 pieces.append((float(levels[np.argmin(gap[j])]), dt))
         k = end
-    out_levels, out_d = [], []
-    for level, w in pieces:
-        if w <= 0:
-            continue
-        if out_levels and out_levels[-1] == level:
-            out_d[-1] += w
-        else:
-            out_levels.append(level)
-            out_d.append(w)
-    return np.array(out_levels), np.array(out_d)
+    levels_, widths = (np.array(col, float) for col in zip(*pieces, strict=True))
+    return _prune(levels_, widths, 0.0)
 
 
 def _stiction_structure(result):

@@ -102,7 +102,7 @@ def intersample_velocity(plant, time, inputs, states, bias=0.0, points=None):
     aug[:nx, nx] = plant.B
     dts = np.diff(np.asarray(time, float))
     if points is None:
-        points, _ = points_per_interval(float(dts.max()), fastest_period(plant.A))
+        points = points_per_interval(float(dts.max()), fastest_period(plant.A))
     out = np.empty((points - 1, dts.size))
     vel = plant.velocity_index
     drive = np.asarray(inputs, float) - bias
