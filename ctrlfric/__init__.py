@@ -22,20 +22,22 @@ from .exceptions import (
                          VerificationWarning,
 )
 from .friction import Friction
+from .manoeuvre import Manoeuvre
 from .pulses import PulseSequence
 from .refine import RefinedDesign, refine
 from .result import DesignResult
-from .robust import RangeRobustness, RobustTradeoff, robust_tradeoff
+from .robust import RangeRobustness
 from .sensitivity import SensitivityModel, augment_sensitivity
 from .simulate import FrictionResponseData, simulate_friction
 from .sweep import residual_energy_plot, residual_energy_sweep
 from .switching import SwitchingMap, classify_region, switching_map
+from .tradeoff import RobustTradeoff, robust_tradeoff
 
 __version__ = "0.1.0"
 
 __all__ = [
     "MassSpringChain", "mass_spring_chain", "Friction",
-    "design_rest_to_rest", "rigid_translation", "DesignResult",
+    "design_rest_to_rest", "rigid_translation", "DesignResult", "Manoeuvre",
     "equivalent_control", "stuck_intervals",
     "simulate_friction", "FrictionResponseData", "residual_energy",
     "PulseSequence", "rigid_body_pulse", "refine", "RefinedDesign",

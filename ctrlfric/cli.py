@@ -126,7 +126,7 @@ def _design(args, out):
                                   desensitize=args.desensitize, sensitivity_order=args.order)
     data = res.to_dict()
     refined = None
-    if args.refine and res.get("robust") is None:
+    if args.refine and res.robust is None:
         if args.refine_seconds is not None and not args.refine_seconds > 0:
             raise CtrlfricError("--refine-seconds must be positive")
         refined = res.refine(max_seconds=args.refine_seconds)

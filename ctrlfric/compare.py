@@ -7,8 +7,8 @@ import numpy as np
 from .baseline import rigid_body_pulse
 from .design import design_rest_to_rest, rigid_translation
 from .energy import residual_energy
+from .plant import chain_from_statespace
 from .pulses import PulseSequence
-from .sensitivity import chain_from_statespace
 from .simulate import simulate_friction
 
 __all__ = ["compare_pulse_designs", "PulseComparison"]

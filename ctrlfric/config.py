@@ -45,6 +45,8 @@ _BUILTIN = {
     "verify.stiction_position_rtol": 1e-3,  # the same for designs that hold the body stuck
     "verify.stiction_energy_rtol": 1e-5,
     "verify.backward_rtol": 1e-9,  # stick-slip backward travel / L
+    "verify.refined_backward_rtol": 1e-6,  # the same for refined (exact-switch) inputs
+    "verify.bounds_rtol": 1e-9,  # input excursion beyond the bounds / max|u|
     "verify.velocity_rtol": 1e-8,  # negative velocity between samples / (L / t_f)
 }
 

@@ -1,75 +1,34 @@
-"""Friction-aware minimum-time rest-to-rest design (paper Sections 2-4)."""
+"""Friction-aware minimum-time rest-to-rest design (paper Sections 2-4).
+
+The orchestration of one design; each step has its own module:
+
+manoeuvre (:mod:`ctrlfric.manoeuvre`) -> augmentation
+(:mod:`ctrlfric.augmentation`) -> LP (:mod:`ctrlfric.lp`) -> minimum-time
+search with intersample cuts (:mod:`ctrlfric.search`,
+:mod:`ctrlfric.intersample`) -> equivalent input (:mod:`ctrlfric.equivalent`)
+-> verification (:mod:`ctrlfric.verify`) -> :class:`~ctrlfric.DesignResult`.
+"""
 
 import time as _time
 import warnings
+from dataclasses import dataclass
 
 import numpy as np
 
+from .augmentation import augmentation_for
 from .config import get
 from .equivalent import equivalent_control, stuck_intervals
-from .exceptions import CtrlfricError, InfeasibleError, ModelError, SamplingWarning, SolverError
-from .friction import Friction
+from .exceptions import CtrlfricError, InfeasibleError, SamplingWarning, SolverError
 from .intersample import fastest_period, find_cuts
 from .lp import RestToRestLP
 from .lpsolvers import SOLVERS
-from .plant import frictional_plant
+from .manoeuvre import Manoeuvre, rigid_translation
 from .result import DesignResult
-from .robust import RangeRobustness, multi_model
 from .search import minimum_time
-from .sensitivity import augment_sensitivity
-from .validation import finite_scalar, flag, parameter_names, sample_count, state_vector
+from .validation import finite_scalar, parameter_names, sample_count
 from .verify import verify_input
 
 __all__ = ["design_rest_to_rest", "rigid_translation"]
-
-
-def rigid_translation(sys, distance):
-    """Final state in which every mass has moved by ``distance`` and is at rest.
-
-    Parameters
-    ----------
-    sys : control.StateSpace or MassSpringChain
-        Plant with the mechanical layout ``[q; qdot]``.
-    distance : float
-        Displacement of every mass (m).
-
-    Returns
-    -------
-    ndarray
-
-    Examples
-    --------
-    >>> import ctrlfric as cf
-    >>> cf.rigid_translation(cf.mass_spring_chain([80, 100], 1e5), 0.1)
-    array([0.1, 0.1, 0. , 0. ])
-    """
-    plant = frictional_plant(sys)
-    if plant.M is None:
-        raise ModelError("rigid_translation needs a plant with states [q; qdot]; "
-                         "give final_state explicitly instead")
-    d = finite_scalar(distance, "distance")
-    n = plant.npositions
-    return np.r_[np.full(n, d), np.zeros(n)]
-
-
-def _bounds(umax, umin, positive):
-    umax = finite_scalar(umax, "umax", positive=True)
-    if positive:
-        if umin not in (None, 0, 0.0):
-            raise CtrlfricError("positive=True sets umin = 0; do not pass umin as well")
-        umin = 0.0
-    umin = -umax if umin is None else finite_scalar(umin, "umin")
-    if umin >= umax:
-        raise CtrlfricError(f"umin ({umin}) must be smaller than umax ({umax})")
-    return umin, umax
-
-
-def _friction(friction):
-    if friction is None:
-        return None
-    if not isinstance(friction, Friction):
-        raise ModelError(f"friction must be a ctrlfric.Friction or None, got {friction!r}")
-    return None if friction.is_zero else friction
 
 
 def _alias(value, alias, name, alias_name, default=None):
@@ -80,6 +39,35 @@ def _alias(value, alias, name, alias_name, default=None):
                                   and value == default):
         raise TypeError(f"give {name} or its alias {alias_name}, not both")
     return alias
+
+
+@dataclass(frozen=True)
+class _Settings:
+    """The design's numerical settings, validated (keyword, then ``config``)."""
+
+    num_samples: int
+    tf_rtol: float
+    velocity_epsilon: float
+    breakaway_margin: float
+    solver: str
+    max_lp_solves: int
+
+    @classmethod
+    def read(cls, num_samples, tf_rtol, velocity_epsilon, breakaway_margin, solver,
+             max_lp_solves):
+        N = sample_count(get("design.num_samples", num_samples))
+        rtol = finite_scalar(get("design.tf_rtol", tf_rtol), "tf_rtol", positive=True)
+        if rtol >= 0.1:
+            raise CtrlfricError(f"tf_rtol = {rtol:g} is not a small relative tolerance; "
+                                "use for instance 1e-7")
+        eps = finite_scalar(get("design.velocity_epsilon", velocity_epsilon),
+                            "velocity_epsilon", positive=True)
+        margin = finite_scalar(get("design.breakaway_margin", breakaway_margin),
+                               "breakaway_margin", nonnegative=True)
+        solver = get("design.solver", solver)
+        if solver not in SOLVERS:
+            raise SolverError(f"unknown LP solver {solver!r}; choose one of {SOLVERS}")
+        return cls(N, rtol, eps, margin, solver, get("design.max_lp_solves", max_lp_solves))
 
 
 def _check_size(lp, N):
@@ -93,27 +81,6 @@ def _check_size(lp, N):
         raise CtrlfricError(f"num_samples = {N} needs about {need / 2**30:.1f} GiB for the LP "
                             f"(limit {limit / 2**30:.1f} GiB, ctrlfric.config "
                             f"'design.max_lp_bytes'); use num_samples <= {most}")
-
-
-def _rigid_time(plant, length, umin, umax, coulomb):
-    """Rigid-body bang-bang time: a lower estimate used to start the search."""
-    accel = umax - coulomb
-    decel = coulomb - umin
-    if decel <= 0:
-        decel = accel
-    return float(np.sqrt(2 * length * plant.total_mass * (1 / accel + 1 / decel)))
-
-
-def _longest_period(plant):
-    """Longest natural period of the physical plant's non-rigid modes (0 if none)."""
-    if plant.M is not None:  # undamped frequencies: w^2 = eig(M^-1 K), rigid modes at 0
-        w = np.sqrt(np.clip(np.linalg.eigvals(np.linalg.solve(plant.M, plant.K)).real, 0, None))
-    else:
-        n = plant.physical_states or plant.nstates
-        w = np.abs(np.linalg.eigvals(plant.A[:n, :n]))
-    top = float(w.max()) if w.size else 0.0
-    slow = w[w > 1e-6 * top]
-    return float(2 * np.pi / slow.min()) if slow.size else 0.0
 
 
 #: rounds of cuts (intersample velocity, breakaway) added and searched again
@@ -151,8 +118,7 @@ def _search_with_cuts(lp, N, T, stuck_tolerance, rtol, coarse_samples, budget, t
 
 def _sampling_hint(plant, tf, N):
     """What to say when the sample interval at ``tf`` exceeds half the fastest period."""
-    n = plant.physical_states or plant.nstates
-    period = fastest_period(plant.A[:n, :n])
+    period = fastest_period(plant.A)
     if not (np.isfinite(period) and tf / N > 0.5 * period):
         return ""
     need = int(np.ceil(4 * tf / period))
@@ -165,7 +131,7 @@ def _sampling_check(plant, tf, N):
     """Warn when the sample interval exceeds half the fastest mode's period."""
     hint = _sampling_hint(plant, tf, N)
     if hint:
-        warnings.warn(hint, SamplingWarning, stacklevel=3)
+        warnings.warn(hint, SamplingWarning, stacklevel=4)
 
 
 def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=None,
@@ -302,132 +268,67 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     final_state = _alias(final_state, xf, "final_state", "xf")
     initial_state = _alias(initial_state, x0, "initial_state", "x0", default=0)
     started = _time.perf_counter()
-    plant = frictional_plant(sys)
-    sysobj = sys.statespace() if hasattr(sys, "statespace") else sys
-    if final_state is None:
-        raise CtrlfricError("give final_state (or xf), e.g. cf.rigid_translation(sys, 0.1)")
-    xf_ = state_vector(final_state, plant.nstates, "final_state")
-    x0_ = state_vector(initial_state, plant.nstates, "initial_state")
-    N = sample_count(get("design.num_samples", num_samples))
-    positive = flag(positive, "positive")
-    umin, umax = _bounds(umax, umin, positive)
-    friction = _friction(friction)
-    if friction is not None and umin > 0:
-        raise CtrlfricError(f"umin = {umin:g} > 0 with friction: while the body is stuck the "
-                            "equivalent input (Eq. 15) is the LP input less f_c or zero, "
-                            "which would leave the bounds; use umin <= 0")
-    desensitize = parameter_names(desensitize)
-    rtol = finite_scalar(get("design.tf_rtol", tf_rtol), "tf_rtol", positive=True)
-    if rtol >= 0.1:
-        raise CtrlfricError(f"tf_rtol = {rtol:g} is not a small relative tolerance; "
-                            "use for instance 1e-7")
-    eps = finite_scalar(get("design.velocity_epsilon", velocity_epsilon), "velocity_epsilon",
-                        positive=True)
-    margin = finite_scalar(get("design.breakaway_margin", breakaway_margin),
-                           "breakaway_margin", nonnegative=True)
-    solver = get("design.solver", solver)
-    if solver not in SOLVERS:
-        raise SolverError(f"unknown LP solver {solver!r}; choose one of {SOLVERS}")
-    coulomb = friction.coulomb if friction else 0.0
-
-    pos = plant.position_index
-    direction = 1.0
-    if pos is not None and xf_[pos] < x0_[pos]:
-        direction = -1.0
-    if friction is not None:
-        if pos is not None and xf_[pos] == x0_[pos]:
-            raise CtrlfricError("with friction the input's body must move: its velocity is "
-                                "kept positive, so it cannot return to its start")
-        if direction * x0_[plant.velocity_index] < 0:
-            raise CtrlfricError("the frictional body initially moves against the manoeuvre; "
-                                "the positive-velocity LP cannot start from there")
-    # mirrored (positive-direction) problem
-    if positive:
-        lo, hi = 0.0, umax
-    else:
-        lo, hi = (umin, umax) if direction > 0 else (-umax, -umin)
-    if friction is not None and hi <= friction.static:
-        raise CtrlfricError(f"the largest force in the direction of motion ({hi:g}) must "
-                            f"exceed the static friction ({friction.static:g}), or the "
-                            "body can never break away; raise umax")
-    x0m, xfm = direction * x0_, direction * xf_
-    length = plant.move_length(x0_, xf_)
-    if length == 0:
-        raise CtrlfricError("initial_state and final_state must differ")
-    move = abs(xf_[pos] - x0_[pos]) if pos is not None and xf_[pos] != x0_[pos] else length
-    # time scale: the rigid-body time, or half the slowest mode's period for small moves
-    # (their minimum time is set by the vibration, not by the force)
-    T = max(_rigid_time(plant, move, lo, hi, coulomb), 0.5 * _longest_period(plant))
-    # the LP may run on an augmented plant: sensitivity states or model copies
-    augmented = sensitivity = None
-    if robust is not None:
-        if desensitize:
-            raise CtrlfricError("use either desensitize or robust, not both")
-        if not isinstance(robust, RangeRobustness):
-            raise CtrlfricError("robust must be a cf.RangeRobustness")
-        augmented = multi_model(sys, robust)
-    elif desensitize:
-        augmented = sensitivity = augment_sensitivity(
-            sys, desensitize, order=sensitivity_order,
-            eliminate_rigid_body=eliminate_rigid_body)
-    if augmented is None:
-        lp_plant, x0_lp, xf_lp, extra = plant, x0m, xfm, {}
-    else:
-        lp_plant, x0_lp, xf_lp = augmented.plant, augmented.extend(x0m), augmented.extend(xfm)
-        extra = dict(state_scale=augmented.state_scale, free_final=augmented.free_final,
-                     final_tolerance=augmented.final_tolerance(),
-                     condense=sensitivity is not None)
-    lp = RestToRestLP(lp_plant, x0_lp, xf_lp, lo, hi, **extra,
-                      coulomb=coulomb if friction else None,
-                      static=friction.static if friction else None, time_scale=T,
-                      velocity_epsilon=eps, breakaway_margin=margin,
-                      solver=solver, tol=get("design.solver_tol"),
-                      exact_tol=get("design.exact_solver_tol"))
+    manoeuvre = Manoeuvre(sys, final_state, initial_state, umax=umax, umin=umin,
+                          friction=friction, positive=positive)
+    settings = _Settings.read(num_samples, tf_rtol, velocity_epsilon, breakaway_margin,
+                              solver, max_lp_solves)
+    N = settings.num_samples
+    augmentation = augmentation_for(manoeuvre, parameter_names(desensitize), robust,
+                                    sensitivity_order=sensitivity_order,
+                                    eliminate_rigid_body=eliminate_rigid_body)
+    lp = RestToRestLP.for_manoeuvre(
+        manoeuvre, augmentation, velocity_epsilon=settings.velocity_epsilon,
+        breakaway_margin=settings.breakaway_margin, solver=settings.solver,
+        tol=get("design.solver_tol"), exact_tol=get("design.exact_solver_tol"))
     _check_size(lp, N)
-    stuck_tolerance = get("equivalent.stuck_tolerance") * length / T
+    search, lp_solves, cut_rounds = _search(lp, manoeuvre, settings, started)
+    solution = search.solution
+    stuck, arriving, u_eq = _equivalent_input(manoeuvre, lp, solution, N)
+    design_seconds = _time.perf_counter() - started
+    time = np.linspace(0.0, search.tf, N + 1)
+    nx = manoeuvre.plant.nstates
+    checked = _time.perf_counter()
+    verification = verify_input(manoeuvre, time, manoeuvre.mirror(solution.inputs),
+                                manoeuvre.mirror(u_eq), stuck=stuck)
+    return DesignResult(
+        manoeuvre=manoeuvre, augmentation=augmentation, search=search,
+        verification=verification, num_samples=N,
+        inputs=manoeuvre.mirror(solution.inputs), inputs_equivalent=manoeuvre.mirror(u_eq),
+        states=manoeuvre.mirror(solution.states[:nx]),
+        augmented_states=manoeuvre.mirror(solution.states[nx:]), stuck=stuck,
+        arriving=arriving, lp_solves=lp_solves, cut_rounds=cut_rounds,
+        tf_certified=bool(search.tf - search.lower <= 1.01 * settings.tf_rtol * search.tf),
+        design_seconds=design_seconds, verify_seconds=_time.perf_counter() - checked,
+        solver=settings.solver, velocity_epsilon=lp.velocity_floor)
+
+
+def _search(lp, manoeuvre, settings, started):
+    """The minimum-time search with cuts; refusals name a too-coarse sampling."""
+    T, N = manoeuvre.time_scale, settings.num_samples
+    stuck_tolerance = get("equivalent.stuck_tolerance") * manoeuvre.length / T
     try:
-        search, lp_solves, cut_rounds = _search_with_cuts(
-            lp, N, T, stuck_tolerance, rtol, get("design.coarse_samples"),
-            get("design.max_lp_solves", max_lp_solves), TF_MAX_FACTOR * T,
-            started + get("design.max_seconds"))
+        out = _search_with_cuts(lp, N, T, stuck_tolerance, settings.tf_rtol,
+                                get("design.coarse_samples"), settings.max_lp_solves,
+                                TF_MAX_FACTOR * T, started + get("design.max_seconds"))
     except (InfeasibleError, SolverError) as err:
-        hint = _sampling_hint(plant, T, N)
+        hint = _sampling_hint(manoeuvre.plant, T, N)
         if hint:
             raise type(err)(f"{err}; {hint}") from None
         raise
-    tf, solution = search.tf, search.solution
-    _sampling_check(plant, tf, N)
-    velocity = solution.states[plant.velocity_index]
-    nx = plant.nstates
-    if friction is not None:
-        stuck, arriving = stuck_intervals(velocity, lp.velocity_floor, stuck_tolerance)
-        u_eq = equivalent_control(solution.inputs, stuck, friction.static, friction.coulomb,
-                                  spring_force=plant.applied_force(solution.states[:nx], 0.0),
-                                  hold_margin=get("equivalent.hold_margin"))
-    else:
-        stuck = arriving = np.zeros(N, dtype=bool)
-        u_eq = solution.inputs.copy()
-    design_seconds = _time.perf_counter() - started
+    _sampling_check(manoeuvre.plant, out[0].tf, N)
+    return out
 
-    t_grid = np.linspace(0.0, tf, N + 1)
-    u_raw = direction * solution.inputs
-    u_eq = direction * u_eq
-    states = direction * solution.states[:nx]
-    sensitivity_states = direction * solution.states[nx:] if sensitivity else None
-    umin, umax = sorted((direction * lo, direction * hi))
-    checked = _time.perf_counter()
-    verification = verify_input(plant, sysobj, friction, t_grid, u_raw, u_eq, x0_, xf_,
-                                umin, umax, direction=direction, stuck=stuck)
-    verify_seconds = _time.perf_counter() - checked
-    return DesignResult.build(
-        sys=sysobj, plant=plant, friction=friction, tf=tf, num_samples=N, time=t_grid,
-        inputs=u_raw, inputs_equivalent=u_eq, states=states, stuck=stuck, arriving=arriving,
-        cut_rounds=cut_rounds,
-        initial_state=x0_, final_state=xf_, umin=umin, umax=umax, positive=positive,
-        direction=direction, search=search, lp_solves=lp_solves,
-        design_seconds=design_seconds, verify_seconds=verify_seconds,
-        verification=verification, solver=solver, solver_status=solution.solver_status,
-        tf_lower=search.lower, tf_certified=bool(tf - search.lower <= 1.01 * rtol * tf),
-        velocity_epsilon=lp.velocity_floor, sensitivity=sensitivity,
-        robust=robust,
-        sensitivity_states=sensitivity_states)
+
+def _equivalent_input(manoeuvre, lp, solution, N):
+    """Stuck intervals, arrivals and the equivalent input of Eq. (15) (mirrored problem)."""
+    if manoeuvre.friction is None:
+        none = np.zeros(N, dtype=bool)
+        return none, none.copy(), solution.inputs.copy()
+    plant, friction = manoeuvre.plant, manoeuvre.friction
+    tolerance = get("equivalent.stuck_tolerance") * manoeuvre.length / manoeuvre.time_scale
+    stuck, arriving = stuck_intervals(solution.states[plant.velocity_index],
+                                      lp.velocity_floor, tolerance)
+    spring = plant.applied_force(solution.states[:plant.nstates], 0.0)
+    u_eq = equivalent_control(solution.inputs, stuck, friction.static, friction.coulomb,
+                              spring_force=spring, hold_margin=get("equivalent.hold_margin"))
+    return stuck, arriving, u_eq

@@ -56,9 +56,11 @@ import control as ct
 import numpy as np
 import scipy.sparse as sp
 
+from .augmentation import NoAugmentation
 from .exceptions import InfeasibleError, SolverError
 from .intersample import CutSet, IntersampleGrid, points_per_interval
 from .lpsolvers import LinearProgram, SolverCache, solve_lp
+from .manoeuvre import input_span
 
 __all__ = ["RestToRestLP", "SampledSolution"]
 
@@ -156,7 +158,7 @@ class RestToRestLP:
         self.solver, self.tol = solver, tol
         self.exact_tol = tol if exact_tol is None else exact_tol
         nx = plant.nstates
-        self.input_scale = max(abs(self.umin), abs(self.umax))
+        self.input_scale = input_span(self.umin, self.umax)
         length = plant.move_length(self.x0, self.xf)
         if state_scale is None:
             scale = plant.state_scale(length, length / time_scale)
@@ -191,6 +193,39 @@ class RestToRestLP:
         self._solvers = SolverCache()
         self.intersample = IntersampleGrid(plant.A, plant.B, plant.velocity_index)
         self.cuts = {}
+
+    @classmethod
+    def for_manoeuvre(cls, manoeuvre, augmentation=None, **settings):
+        """The LP of a :class:`~ctrlfric.manoeuvre.Manoeuvre`, mirrored to the positive
+        direction, on an :class:`~ctrlfric.augmentation.Augmentation`.
+
+        Parameters
+        ----------
+        manoeuvre : Manoeuvre
+        augmentation : Augmentation, optional
+            Default: none (the physical plant).
+        **settings
+            ``velocity_epsilon``, ``breakaway_margin``, ``solver``, ``tol``,
+            ``exact_tol`` as in the constructor.
+
+        Examples
+        --------
+        >>> import ctrlfric as cf
+        >>> sys = cf.mass_spring_chain([1, 1], 1.0)
+        >>> m = cf.Manoeuvre(sys, [-1, -1, 0, 0], umax=1)
+        >>> lp = RestToRestLP.for_manoeuvre(m, velocity_epsilon=1e-6, breakaway_margin=1e-6)
+        >>> lp.xf, (lp.umin, lp.umax)
+        (array([1., 1., 0., 0.]), (-1.0, 1.0))
+        """
+        aug = NoAugmentation(manoeuvre.plant) if augmentation is None else augmentation
+        frictional = manoeuvre.friction is not None
+        return cls(aug.plant, aug.extend(manoeuvre.mirror(manoeuvre.initial_state)),
+                   aug.extend(manoeuvre.mirror(manoeuvre.final_state)), manoeuvre.lower,
+                   manoeuvre.upper, coulomb=manoeuvre.coulomb if frictional else None,
+                   static=manoeuvre.static if frictional else None,
+                   time_scale=manoeuvre.time_scale, state_scale=aug.state_scale,
+                   free_final=aug.free_final, final_tolerance=aug.final_tolerance(),
+                   condense=aug.condense, **settings)
 
     # ------------------------------------------------------------------
     def cut_set(self, N, dt):

@@ -16,7 +16,7 @@ import numpy as np
 from .chain import MassSpringChain
 from .exceptions import ModelError, NonCollocatedError
 
-__all__ = ["FrictionalPlant", "frictional_plant"]
+__all__ = ["FrictionalPlant", "frictional_plant", "chain_from_statespace"]
 
 
 @dataclass(frozen=True)
@@ -222,3 +222,50 @@ def frictional_plant(sys, physical_states=None):
     return FrictionalPlant(A=A, B=B, velocity_index=vel, position_index=pos,
                            input_gain=float(B[vel]), M=M, K=K, state_labels=labels,
                            physical_states=nphys)
+
+
+def chain_from_statespace(sys):
+    """Recover the :class:`~ctrlfric.MassSpringChain` behind a chain's StateSpace.
+
+    Parameters
+    ----------
+    sys : control.StateSpace or MassSpringChain
+        A floating spring-mass(-damper) chain, e.g. from
+        :func:`ctrlfric.mass_spring_chain`.
+
+    Returns
+    -------
+    MassSpringChain
+
+    Raises
+    ------
+    ModelError
+        The plant is not a floating spring-mass chain.
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> chain = cf.plant.chain_from_statespace(cf.mass_spring_chain([80, 100], 1e5))
+    >>> chain.masses.tolist(), chain.springs.tolist()
+    ([80.0, 100.0], [100000.0])
+    """
+    if isinstance(sys, MassSpringChain):
+        return sys
+    plant = frictional_plant(sys)
+    if plant.M is None:
+        raise ModelError("desensitizing by parameter name needs a spring-mass chain "
+                         "(cf.mass_spring_chain or cf.MassSpringChain); for another "
+                         "plant pass a callable p -> StateSpace")
+    n = plant.npositions
+    K = plant.K
+    masses = np.diag(plant.M)
+    springs = -np.diag(K, 1)
+    Cm = -plant.M @ plant.A[n:, n:]
+    dampers = -np.diag(Cm, 1)
+    chain = MassSpringChain(masses, springs if n > 1 else [], dampers if n > 1 else [],
+                            actuated=plant.velocity_index - n)
+    if not (np.allclose(chain.K, K, rtol=1e-9, atol=1e-12 * np.abs(K).max())
+            and np.allclose(chain.C, Cm, atol=1e-9 * max(1.0, np.abs(Cm).max()))):
+        raise ModelError("the plant is not a floating spring-mass chain; pass a callable "
+                         "p -> StateSpace to desensitize it")
+    return chain

@@ -30,10 +30,13 @@ for the segment durations in continuous time, within a budget of seconds:
 
 Every refined profile is verified independently: the pulse sequence runs
 through the stick-slip simulator on a dense grid (at least 2000 points
-besides the switch times) and must reach the target within the thresholds of
-a sliding design (:func:`ctrlfric.verify.acceptance_thresholds`: ``1e-6 L``;
-backward travel ``<= 1e-6 L``, a brief reversal being part of the simulated
-nonlinear model); its ``t_f`` may lie below the LP's only by the
+besides the switch times, :func:`ctrlfric.verify.verify_sequence`) and is
+judged by the design's own checks with the thresholds of a sliding design
+(:func:`ctrlfric.verify.acceptance_thresholds`: final position ``1e-6 L``,
+residual energy ``1e-10 (1 + w_max^2 t_f^2)``, bounds; backward travel
+``<= 1e-6 L``, config ``verify.refined_backward_rtol``, a brief reversal being
+part of the simulated nonlinear model); its ``t_f`` may lie below the LP's
+only by the
 sampling gap, at most one sample interval per switch.  A refinement that
 fails any of this, or runs out of time, says why in ``message`` and keeps
 ``success=False``; the design's own verified pulses stay in ``design``.
@@ -50,7 +53,7 @@ from .exceptions import CtrlfricError
 from .pulses import BANG, COMPENSATION, OFF, PulseSequence
 from .result import DesignResult
 from .simulate import simulate_friction
-from .verify import acceptance_thresholds, backward_travel
+from .verify import verify_sequence
 
 __all__ = ["refine", "RefinedDesign"]
 
@@ -103,6 +106,9 @@ class RefinedDesign(OptimizeResult):
         to the move length.
     iterations : int
     response : FrictionResponseData or None
+    verification : Verification or None
+        The record of :func:`ctrlfric.verify.verify_sequence` (None when
+        nothing was verified).
     design : DesignResult
         The sampled design that was refined (its pulses are the verified
         fallback when the refinement fails).
@@ -170,7 +176,7 @@ def _sliding_structure(result):
     """
     u = np.asarray(result.inputs_equivalent, float)
     dt = result.tf / result.num_samples
-    span = max(abs(result.umin), abs(result.umax))
+    span = result.manoeuvre.input_span
     levels = [result.umin, result.umax]
     long_off = [e - s for s, e, k, _ in result.pulses.segments() if k == OFF]
     if 0.0 not in levels and any(w >= 2.5 * dt for w in long_off):
@@ -248,7 +254,7 @@ def _stiction_structure(result):
 
 def _bound(result, mean):
     """The input bound a bang segment sits at (its mean if it sits at neither)."""
-    span = max(abs(result.umax), abs(result.umin))
+    span = result.manoeuvre.input_span
     level = result.umax if mean > 0.5 * (result.umax + result.umin) else result.umin
     return level if abs(mean - level) <= 1e-3 * span else mean
 
@@ -283,18 +289,17 @@ class _LinearModel:
     """Final state of the biased linear plant (with sensitivity states) for durations."""
 
     def __init__(self, result):
-        aug = result.get("sensitivity")
-        plant = aug.plant if aug is not None else result.plant
-        d = result.direction
-        self.x0 = aug.extend(d * result.initial_state) if aug else d * result.initial_state
-        self.xf = aug.extend(d * result.final_state) if aug else d * result.final_state
-        self.rows = (np.setdiff1d(np.arange(plant.nstates), aug.free_final) if aug
-                     else np.arange(plant.nstates))
-        self.L = result.plant.move_length(result.initial_state, result.final_state)
-        self.scale_of = aug.state_scale if aug else result.plant.state_scale
+        aug, m = result.augmentation, result.manoeuvre
+        plant = aug.plant
+        d = m.direction
+        self.x0 = aug.extend(m.mirror(m.initial_state))
+        self.xf = aug.extend(m.mirror(m.final_state))
+        self.rows = np.setdiff1d(np.arange(plant.nstates), np.asarray(aug.free_final, int))
+        self.L = m.length
+        self.scale_of = aug.state_scale
         self.A, self.B = plant.A, plant.B
         self.vel = result.plant.velocity_index
-        self.bias = result.friction.coulomb if result.friction is not None else 0.0
+        self.bias = m.coulomb
         self.direction = d
         nx = self.A.shape[0]
         self.aug = np.zeros((nx + 1, nx + 1))
@@ -431,10 +436,6 @@ def _minimum_time(model, levels, d, tf_scale, budget, max_iter, friction):
 
 # ---- shooting on the stick-slip simulation ---------------------------------------
 
-#: backward travel a refined input may show in the stick-slip simulation, relative to
-#: the move: the refined input is verified on the nonlinear model itself, so a brief
-#: reversal is simulated, not a model error; the design's own check allows 1e-9
-REFINED_BACKWARD = 1e-6
 #: shooting stops once the scaled final error and backward travel are below this
 SHOOTING_TOL = 1e-9
 #: ... or once they are below STALL_LEVEL and have not halved in STALL_ITERATIONS steps
@@ -443,10 +444,9 @@ STALL_LEVEL, STALL_ITERATIONS = 1e-7, 3
 
 def _shoot(result, structure, budget, max_iter, *, keep_tf):
     """Least squares on the nonlinear simulation's final state and backward travel."""
-    L = result.plant.move_length(result.initial_state, result.final_state)
-    scale = result.plant.state_scale(L, L / result.tf)
+    m = result.manoeuvre
+    scale = m.state_scale(result.tf)
     d0 = np.array([s[3] for s in structure], dtype=float)
-    vel = result.plant.velocity_index
     T = result.tf
     best = {"r": None, "x": None}
 
@@ -461,8 +461,8 @@ def _shoot(result, structure, budget, max_iter, *, keep_tf):
         seq = _sequence(structure, d)
         sim = simulate_friction(result.sys, seq.breakpoints, seq.amplitudes, result.friction,
                                 result.initial_state)
-        back = backward_travel(sim.time, result.direction * sim.states[vel], L)
-        r = np.r_[(sim.final_state - result.final_state) / scale, back, late]
+        back = m.backward_travel(sim.time, sim.states)
+        r = np.r_[(sim.final_state - m.final_state) / scale, back, late]
         if best["r"] is None or np.max(np.abs(r)) < np.max(np.abs(best["r"])):
             best["r"], best["x"] = r, np.array(x, float)
         return r
@@ -504,42 +504,24 @@ def _shoot(result, structure, budget, max_iter, *, keep_tf):
 # ---- verification -------------------------------------------------------------
 
 def _verify(result, seq, fields, dense_points):
-    """Independent check of a refined sequence: dense stick-slip simulation, bounds, gap."""
-    limits = acceptance_thresholds(False)
-    grid = np.union1d(seq.breakpoints, np.linspace(0.0, seq.tf, dense_points))
-    u = seq(grid[:-1] + 0.5 * np.diff(grid))
-    sim = simulate_friction(result.sys, grid, u, result.friction, result.initial_state)
+    """Independent check of a refined sequence (:func:`ctrlfric.verify.verify_sequence`)
+    and of its final time against the sampled minimum."""
+    check = verify_sequence(result.manoeuvre, seq, dense_points=dense_points)
     tf = seq.tf
-    plant = result.plant
-    L = plant.move_length(result.initial_state, result.final_state)
-    err = (sim.final_state - result.final_state) / plant.state_scale(L, L / tf)
-    vel = result.direction * sim.states[plant.velocity_index]
-    energy = plant.energy(sim.final_state, result.final_state) if plant.M is not None else None
-    span = max(abs(result.umin), abs(result.umax))
-    in_bounds = bool(np.all(seq.amplitudes <= result.umax + 1e-9 * span)
-                     and np.all(seq.amplitudes >= result.umin - 1e-9 * span))
-    residual = float(np.max(np.abs(err)))
-    backward = backward_travel(sim.time, vel, L) if result.friction is not None else 0.0
     # the continuous optimum lies below the sampled one by at most the sampling gap
     gap = (len(seq.switch_times) + 1) * result.tf / result.num_samples
-    failures = []
-    if not in_bounds:
-        failures.append("the refined amplitudes leave the input bounds")
-    if not residual <= limits["position_rtol"]:
-        failures.append(f"the stick-slip simulation misses the target by {residual:.2e} "
-                        f"(> {limits['position_rtol']:.0e})")
-    if not backward <= REFINED_BACKWARD:
-        failures.append(f"the body slides backwards by {backward:.2e} L "
-                        f"(> {REFINED_BACKWARD:.0e})")
+    failures = list(check.failures)
     if tf < result.tf - gap:
         failures.append(f"t_f = {tf:.9g} s lies {result.tf - tf:.2e} s below the sampled "
                         f"minimum, more than the sampling gap {gap:.2e} s")
     success = not failures
     return RefinedDesign(
         success=success, message="refined input verified" if success else "; ".join(failures),
-        pulses=seq, tf=tf, switch_times=seq.switch_times, residual=residual,
-        residual_energy=energy, backward_travel=backward,
-        min_frictional_velocity=float(vel.min()), response=sim, design=result, **fields)
+        pulses=seq, tf=tf, switch_times=seq.switch_times,
+        residual=check.nonlinear_scaled_error, residual_energy=check.residual_energy,
+        backward_travel=check.nonlinear_backward_travel,
+        min_frictional_velocity=check.min_frictional_velocity, response=check.response,
+        verification=check, design=result, **fields)
 
 
 def _failed(result, reason, stopped, method, budget, **extra):
@@ -548,7 +530,7 @@ def _failed(result, reason, stopped, method, budget, **extra):
                   pulses=result.pulses, tf=result.tf, switch_times=result.switch_times,
                   residual=np.inf, model_residual=np.inf, residual_energy=None,
                   backward_travel=np.nan, min_frictional_velocity=np.nan, iterations=0,
-                  response=None, design=result)
+                  response=None, verification=None, design=result)
     fields.update(extra)
     return RefinedDesign(**fields)
 
@@ -611,7 +593,7 @@ def refine(result, method="auto", *, max_seconds=None, max_iter=50, tol=1e-12,
     if not isinstance(result, DesignResult):
         raise CtrlfricError(f"refine needs a DesignResult from cf.design_rest_to_rest, got "
                             f"{type(result).__name__}")
-    if result.get("robust") is not None:
+    if result.robust is not None:
         raise CtrlfricError("refine works on regular and desensitized designs; a range-robust "
                             "design's box conditions have no exact switch-time equations")
     if method not in ("auto", "newton", "shooting"):

@@ -1,31 +1,49 @@
-"""The result bundle returned by the design functions."""
+"""The result of a design: manoeuvre, search, input, verification."""
 
 import warnings
 
 import control as ct
 import numpy as np
-from scipy.optimize import OptimizeResult
 
 from .exceptions import VerificationWarning
 from .pulses import PulseSequence
+from .robust import MultiModel
+from .sensitivity import SensitivityModel
 
 __all__ = ["DesignResult"]
 
 
-class DesignResult(OptimizeResult):
+class DesignResult:
     """Result of :func:`ctrlfric.design_rest_to_rest`.
 
-    Like python-control's ``OptimalControlResult`` this is a
-    :class:`scipy.optimize.OptimizeResult` (a dict with attribute access).
+    The input is sampled: ``inputs[k]`` is held on ``[time[k], time[k + 1])``,
+    so ``time`` has ``N + 1`` entries and ``inputs`` ``N`` (the states are
+    given at the ``N + 1`` sample times).  :meth:`response` repeats the last
+    input at ``t_f`` for python-control's equal-length convention.
 
     Attributes
     ----------
     success : bool
         True when the design passed its independent verification.
+    status : int
+        0 when verified, 1 otherwise.
     message : str
+        ``'design verified'`` or what missed.
+    manoeuvre : Manoeuvre
+        The validated problem: plant, friction, end states, bounds, ``L``,
+        ``T`` (:mod:`ctrlfric.manoeuvre`).
+    augmentation : Augmentation
+        What the LP added to the plant: :class:`~ctrlfric.augmentation.NoAugmentation`,
+        a :class:`~ctrlfric.SensitivityModel` or a
+        :class:`~ctrlfric.robust.MultiModel`.
+    search : MinimumTimeSearch
+        Record of the minimum-time search (bracket, LP history).
+    verification : Verification
+        Every figure of :func:`ctrlfric.verify.verify_input`.
     tf, dt : float
         Final time and sample interval.
     num_samples : int
+        ``N``.
     time : ndarray, shape (N + 1,)
         Sample times ``0, dt, ..., tf``.
     inputs : ndarray, shape (N,)
@@ -34,17 +52,22 @@ class DesignResult(OptimizeResult):
         Equivalent input of Eq. (15): Coulomb friction removed while stuck,
         zero inside the stiction band.
     states : ndarray, shape (nstates, N + 1)
-        LP-predicted states at the samples.
+        LP-predicted physical states at the samples.
+    augmented_states : ndarray, shape (nextra, N + 1)
+        LP-predicted states of the augmentation (sensitivity states, model
+        copies; condensed sensitivity states are only known at the ends).
     frictional_velocity : ndarray, shape (N + 1,)
         LP velocity of the frictional body.
     stuck : ndarray of bool, shape (N,)
         Intervals on which the LP holds the body at ``eps`` (stiction).
+    arriving : ndarray of bool, shape (N,)
+        Intervals within which the body comes to rest.
     pulses : PulseSequence
         The equivalent input grouped into bang, off and compensation segments.
     switch_times : ndarray
         Interior switch times of :attr:`pulses`.
     lp_solves : int
-        LPs solved (search and final exact LP).
+        LPs solved (search, cut rounds and the exact LP).
     tf_lower : float
         Largest final time shown infeasible: the sampled minimum lies in
         ``[tf_lower, tf]``.
@@ -57,6 +80,10 @@ class DesignResult(OptimizeResult):
         (:mod:`ctrlfric.intersample`).
     design_seconds, verify_seconds : float
         Wall time of the design and of its verification.
+    solver, solver_status : str
+        LP backend and the status of the exact LP.
+    velocity_epsilon : float
+        ``eps`` of Eq. (10) in m/s.
     final_state_error : float
         Largest final-state error of an independent ZOH propagation of the LP
         input, relative to the move length (positions) and length / tf
@@ -64,12 +91,18 @@ class DesignResult(OptimizeResult):
     nonlinear_final_state_error : ndarray
         Final state of the equivalent input in the stick-slip simulator minus
         the target.
+    nonlinear_position_error : float
+        Largest final position error of that simulation relative to ``L``.
     residual_energy : float or None
         Kinetic plus spring energy left at ``tf`` in that simulation (J).
-    verification : dict
-        Every figure of :func:`ctrlfric.verify.verify_input`.
     nonlinear_response : FrictionResponseData
         The stick-slip simulation of the equivalent input.
+    sys, plant, friction, initial_state, final_state, umin, umax, positive, direction
+        The manoeuvre's (see :class:`~ctrlfric.Manoeuvre`).
+    sensitivity : SensitivityModel or None
+        The augmentation of a desensitized design.
+    robust : RangeRobustness or None
+        The range of a range-robust design.
 
     Examples
     --------
@@ -81,32 +114,83 @@ class DesignResult(OptimizeResult):
     >>> t, y = res.response()
     """
 
-    @classmethod
-    def build(cls, **fields):
-        """Assemble the result and run the acceptance test."""
-        res = cls(**fields)
-        N = res.num_samples
-        res.dt = res.tf / N
-        plant = res.plant
-        res.frictional_velocity = res.states[plant.velocity_index]
-        ver = res.verification
-        res.final_state_error = ver["linear_error"]
-        res.nonlinear_final_state_error = ver["nonlinear_final_state_error"]
-        res.nonlinear_position_error = ver["nonlinear_position_error"]
-        res.residual_energy = ver["residual_energy"]
-        res.nonlinear_response = ver["response"]
-        res.pulses = PulseSequence.from_samples(res.time, res.inputs_equivalent, res.umin,
-                                                res.umax, stops=res.get("arriving"))
-        res.switch_times = res.pulses.switch_times
-        res.success = bool(ver["passed"])
-        res.status = 0 if res.success else 1
-        if res.success:
-            res.message = "design verified"
+    def __init__(self, *, manoeuvre, augmentation, search, verification, num_samples,
+                 inputs, inputs_equivalent, states, augmented_states, stuck, arriving,
+                 lp_solves, cut_rounds, tf_certified, design_seconds, verify_seconds, solver,
+                 velocity_epsilon):
+        self.manoeuvre = manoeuvre
+        self.augmentation = augmentation
+        self.search = search
+        self.verification = verification
+        self.num_samples = int(num_samples)
+        self.tf = float(search.tf)
+        self.dt = self.tf / self.num_samples
+        self.time = np.linspace(0.0, self.tf, self.num_samples + 1)
+        self.inputs = inputs
+        self.inputs_equivalent = inputs_equivalent
+        self.states = states
+        self.augmented_states = augmented_states
+        self.frictional_velocity = states[manoeuvre.plant.velocity_index]
+        self.stuck = stuck
+        self.arriving = arriving
+        self.lp_solves = int(lp_solves)
+        self.cut_rounds = int(cut_rounds)
+        self.tf_lower = float(search.lower)
+        self.tf_certified = bool(tf_certified)
+        self.design_seconds = design_seconds
+        self.verify_seconds = verify_seconds
+        self.solver = solver
+        self.solver_status = search.solution.solver_status
+        self.velocity_epsilon = velocity_epsilon
+        self.pulses = PulseSequence.from_samples(self.time, inputs_equivalent, self.umin,
+                                                 self.umax, stops=arriving)
+        self.switch_times = self.pulses.switch_times
+        self.success = bool(verification.passed)
+        self.status = 0 if self.success else 1
+        if self.success:
+            self.message = "design verified"
         else:
-            res.message = ("design failed its independent verification: "
-                           + "; ".join(ver["failures"]))
-            warnings.warn(res.message, VerificationWarning, stacklevel=3)
-        return res
+            self.message = ("design failed its independent verification: "
+                            + "; ".join(verification.failures))
+            warnings.warn(self.message, VerificationWarning, stacklevel=3)
+
+    # ---- the manoeuvre's and the verification's figures -----------------
+    sys = property(lambda self: self.manoeuvre.sys, doc="The plant (control.StateSpace).")
+    plant = property(lambda self: self.manoeuvre.plant, doc="The plant's analysis.")
+    friction = property(lambda self: self.manoeuvre.friction, doc="Friction or None.")
+    initial_state = property(lambda self: self.manoeuvre.initial_state, doc="x(0).")
+    final_state = property(lambda self: self.manoeuvre.final_state, doc="Target x(t_f).")
+    umin = property(lambda self: self.manoeuvre.umin, doc="Lower input bound.")
+    umax = property(lambda self: self.manoeuvre.umax, doc="Upper input bound.")
+    positive = property(lambda self: self.manoeuvre.positive, doc="Positive pulses.")
+    direction = property(lambda self: self.manoeuvre.direction, doc="+1 or -1.")
+    final_state_error = property(lambda self: self.verification.linear_error,
+                                 doc="Scaled final-state error of the ZOH propagation.")
+    nonlinear_final_state_error = property(
+        lambda self: self.verification.nonlinear_final_state_error,
+        doc="Stick-slip final state minus the target.")
+    nonlinear_position_error = property(
+        lambda self: self.verification.nonlinear_position_error,
+        doc="Stick-slip final position error relative to L.")
+    residual_energy = property(lambda self: self.verification.residual_energy,
+                               doc="Residual energy of the stick-slip simulation (J).")
+    nonlinear_response = property(lambda self: self.verification.response,
+                                  doc="The stick-slip simulation.")
+
+    @property
+    def sensitivity(self):
+        """The :class:`~ctrlfric.SensitivityModel` of a desensitized design, else None."""
+        return self.augmentation if isinstance(self.augmentation, SensitivityModel) else None
+
+    @property
+    def robust(self):
+        """The :class:`~ctrlfric.RangeRobustness` of a range-robust design, else None."""
+        return self.augmentation.spec if isinstance(self.augmentation, MultiModel) else None
+
+    @property
+    def sensitivity_states(self):
+        """Sensitivity states at the samples of a desensitized design, else None."""
+        return self.augmented_states if self.sensitivity is not None else None
 
     # ------------------------------------------------------------------
     def response(self):
@@ -122,6 +206,7 @@ class DesignResult(OptimizeResult):
                                    output_labels=sys.output_labels,
                                    state_labels=sys.state_labels,
                                    input_labels=sys.input_labels,
+                                   sysname=f"{sys.name} (LP design)",
                                    title="Rest-to-rest design (LP prediction)")
 
     def refine(self, **kwargs):
@@ -136,15 +221,15 @@ class DesignResult(OptimizeResult):
         lines = [
             f"rest-to-rest design: {'verified' if self.success else 'FAILED verification'}",
             f"  t_f = {self.tf:.6f} s   (N = {self.num_samples}, dt = {self.dt:.3e} s)"
-            + ("" if self.get("tf_certified", True) else
+            + ("" if self.tf_certified else
                f"   minimum only bracketed: >= {self.tf_lower:.6f} s"),
             f"  LP solves = {self.lp_solves}, design time = {self.design_seconds:.3f} s "
             f"({self.solver})",
             "  switch times (s): " + ", ".join(f"{t:.5f}" for t in self.switch_times),
             f"  stuck intervals: {int(np.sum(self.stuck))} of {self.num_samples}",
             f"  linear final-state error (relative): {self.final_state_error:.2e}",
-            f"  nonlinear final position error (relative): {v['nonlinear_position_error']:.2e}",
-            f"  nonlinear backward travel (relative): {v['nonlinear_backward_travel']:.2e}",
+            f"  nonlinear final position error (relative): {v.nonlinear_position_error:.2e}",
+            f"  nonlinear backward travel (relative): {v.nonlinear_backward_travel:.2e}",
         ]
         if self.residual_energy is not None:
             lines.append(f"  nonlinear residual energy: {self.residual_energy:.3e} J")

@@ -7,6 +7,9 @@ half-width ``tolerance * L`` (positions) and ``tolerance * L / T``
 (velocities) around it.  The copies share the friction bias and the input, so
 the model is one block-diagonal plant and the LP of :mod:`ctrlfric.lp` applies
 unchanged, with box final conditions instead of equalities.
+
+The study that compares these designs with the sensitivity design is
+:func:`ctrlfric.tradeoff.robust_tradeoff`.
 """
 
 from dataclasses import dataclass
@@ -16,10 +19,9 @@ import numpy as np
 from scipy.linalg import block_diag
 
 from .exceptions import ModelError
-from .plant import frictional_plant
-from .sensitivity import chain_from_statespace
+from .plant import chain_from_statespace, frictional_plant
 
-__all__ = ["RangeRobustness", "MultiModel", "multi_model", "RobustTradeoff", "robust_tradeoff"]
+__all__ = ["RangeRobustness", "MultiModel", "multi_model"]
 
 
 @dataclass(frozen=True)
@@ -74,6 +76,9 @@ class MultiModel:
     sys: ct.StateSpace
     physical_states: int
     spec: RangeRobustness
+    #: every copy repeats the rigid-body final rows within a box: condensing them would
+    #: give nearly parallel dense rows that stall interior-point solvers
+    condense = False
 
     @property
     def plant(self):
@@ -119,111 +124,3 @@ def multi_model(sys, spec):
     stacked = ct.ss(A, B, np.eye(A.shape[0])[: nx // 2], np.zeros((nx // 2, 1)),
                     states=labels, inputs=["u"], outputs=[f"x{i + 1}" for i in range(nx // 2)])
     return MultiModel(sys=stacked, physical_states=nx, spec=spec)
-
-
-@dataclass
-class RobustTradeoff:
-    """Final time against worst-case residual energy (range-robust vs sensitivity).
-
-    Attributes
-    ----------
-    labels : list of str
-        ``'regular'``, ``'sensitivity (k)'`` and ``'range tol=...'`` per design.
-    tf : ndarray
-    worst_energy : ndarray
-        Largest nonlinear residual energy over the sampled factors (J).
-    energies : ndarray, shape (ndesigns, nfactors)
-    factors : ndarray
-    designs : list of DesignResult
-
-    Examples
-    --------
-    See :func:`robust_tradeoff`.
-
-    >>> import ctrlfric as cf
-    >>> tr = cf.robust_tradeoff(cf.mass_spring_chain([1, 1], 1.0), [1, 1, 0, 0], umax=1,
-    ...                         tolerances=(0.05,), num_samples=60)
-    >>> bool(tr.tf[0] < tr.tf[2])
-    True
-    """
-
-    labels: list
-    tf: np.ndarray
-    worst_energy: np.ndarray
-    energies: np.ndarray
-    factors: np.ndarray
-    designs: list
-
-    def table(self):
-        """Printable table."""
-        lines = [f"{'design':<22} {'t_f (s)':>10} {'worst E (J)':>12}"]
-        for lab, tf, e in zip(self.labels, self.tf, self.worst_energy, strict=True):
-            lines.append(f"{lab:<22} {tf:>10.5f} {e:>12.3e}")
-        return "\n".join(lines)
-
-    def plot(self, ax=None):
-        """t_f against worst-case residual energy; return the figure."""
-        import matplotlib.pyplot as plt
-
-        if ax is None:
-            _, ax = plt.subplots()
-        rng = [i for i, lab in enumerate(self.labels) if lab.startswith("range")]
-        ax.semilogy(self.tf[rng], self.worst_energy[rng], "o-", label="range-robust LP")
-        for i, lab in enumerate(self.labels):
-            if not lab.startswith("range"):
-                ax.semilogy(self.tf[i], self.worst_energy[i], "s", ms=8, label=lab)
-        ax.set_xlabel("final time t_f (s)")
-        ax.set_ylabel("worst residual energy over the range (J)")
-        ax.legend(fontsize="small")
-        return ax.figure
-
-
-def robust_tradeoff(sys, final_state, *, umax, friction=None, positive=False,
-                    parameter="k", factors=(0.8, 0.9, 1.1, 1.2),
-                    tolerances=(0.05, 0.02, 0.01, 0.005), num_samples=200):
-    """Compare range-robust designs of several tolerances with the sensitivity design.
-
-    Parameters
-    ----------
-    sys : control.StateSpace or MassSpringChain
-        A spring-mass chain.
-    final_state : array_like
-    umax, friction, positive, num_samples
-        As in :func:`ctrlfric.design_rest_to_rest`.
-    parameter : str
-        Uncertain chain parameter.
-    factors : sequence of float
-        Parameter multipliers of the range (and of the evaluation).
-    tolerances : sequence of float
-        Residual boxes of the range-robust designs.
-
-    Returns
-    -------
-    RobustTradeoff
-        Residual energies come from the stick-slip simulator
-        (:func:`ctrlfric.residual_energy_sweep`).
-
-    Examples
-    --------
-    >>> import ctrlfric as cf
-    >>> sys = cf.mass_spring_chain([1, 1], 1.0)
-    >>> tr = cf.robust_tradeoff(sys, [1, 1, 0, 0], umax=1, tolerances=(0.05,),
-    ...                         num_samples=80)
-    >>> tr.labels
-    ['regular', 'sensitivity (k)', 'range tol=0.05']
-    """
-    from .design import design_rest_to_rest
-    from .sweep import residual_energy_sweep
-
-    kw = dict(umax=umax, friction=friction, positive=positive, num_samples=num_samples)
-    designs = [design_rest_to_rest(sys, final_state, **kw),
-               design_rest_to_rest(sys, final_state, desensitize=parameter, **kw)]
-    labels = ["regular", f"sensitivity ({parameter})"]
-    for tol in tolerances:
-        designs.append(design_rest_to_rest(
-            sys, final_state, robust=RangeRobustness(parameter, tuple(factors), tol), **kw))
-        labels.append(f"range tol={tol:g}")
-    energies = np.array([residual_energy_sweep(d, parameter, factors)[1] for d in designs])
-    return RobustTradeoff(labels=labels, tf=np.array([d.tf for d in designs]),
-                          worst_energy=energies.max(axis=1), energies=energies,
-                          factors=np.asarray(factors, float), designs=designs)

@@ -43,9 +43,9 @@ import numpy as np
 
 from .chain import MassSpringChain
 from .exceptions import ModelError
-from .plant import frictional_plant
+from .plant import chain_from_statespace, frictional_plant
 
-__all__ = ["SensitivityModel", "augment_sensitivity", "chain_from_statespace"]
+__all__ = ["SensitivityModel", "augment_sensitivity"]
 
 _STEP1, _STEP2 = 1e-4, 1e-3
 
@@ -87,6 +87,8 @@ class SensitivityModel:
     order: int
     blocks: list
     free_final: list = field(default_factory=list)
+    #: sensitivity states never feed back into the plant: the LP condenses them
+    condense = True
 
     @property
     def plant(self):
@@ -108,36 +110,6 @@ class SensitivityModel:
     def extend(self, state):
         """Physical state followed by zero sensitivities."""
         return np.r_[np.asarray(state, float), np.zeros(self.sys.nstates - self.physical_states)]
-
-
-def chain_from_statespace(sys):
-    """Recover the :class:`MassSpringChain` behind a chain's StateSpace.
-
-    Raises
-    ------
-    ModelError
-        The plant is not a floating spring-mass chain.
-    """
-    if isinstance(sys, MassSpringChain):
-        return sys
-    plant = frictional_plant(sys)
-    if plant.M is None:
-        raise ModelError("desensitizing by parameter name needs a spring-mass chain "
-                         "(cf.mass_spring_chain or cf.MassSpringChain); for another "
-                         "plant pass a callable p -> StateSpace")
-    n = plant.npositions
-    K = plant.K
-    masses = np.diag(plant.M)
-    springs = -np.diag(K, 1)
-    Cm = -plant.M @ plant.A[n:, n:]
-    dampers = -np.diag(Cm, 1)
-    chain = MassSpringChain(masses, springs if n > 1 else [], dampers if n > 1 else [],
-                            actuated=plant.velocity_index - n)
-    if not (np.allclose(chain.K, K, rtol=1e-9, atol=1e-12 * np.abs(K).max())
-            and np.allclose(chain.C, Cm, atol=1e-9 * max(1.0, np.abs(Cm).max()))):
-        raise ModelError("the plant is not a floating spring-mass chain; pass a callable "
-                         "p -> StateSpace to desensitize it")
-    return chain
 
 
 def _matrices_of(model, name, factor):

@@ -4,7 +4,7 @@ import numpy as np
 
 from .energy import residual_energy
 from .exceptions import CtrlfricError
-from .sensitivity import chain_from_statespace
+from .plant import chain_from_statespace
 from .simulate import simulate_friction
 
 __all__ = ["residual_energy_sweep", "residual_energy_plot"]
@@ -86,7 +86,7 @@ def residual_energy_plot(results, parameter="k", factors=None, labels=None, ax=N
         _, ax = plt.subplots()
     for i, res in enumerate(results):
         f, e = residual_energy_sweep(res, parameter, factors)
-        label = labels[i] if labels else ("desensitized" if res.get("sensitivity")
+        label = labels[i] if labels else ("desensitized" if res.sensitivity
                                           else "regular")
         ax.semilogy(100 * (f - 1), np.maximum(e, 1e-300), "o-", label=label)
     ax.set_xlabel(f"error in {parameter} (%)")

@@ -10,18 +10,25 @@ Two checks, neither of which reuses the LP's discretisation:
 
 The frictional velocity of the propagated input is also checked between
 samples (:func:`intersample_velocity`), where the LP's Eq. (10) says
-nothing.  The acceptance thresholds are listed in :func:`verify_input`.
+nothing.  The acceptance thresholds are listed in :func:`verify_input`; the
+designs (:func:`ctrlfric.design_rest_to_rest`) and the refined switch times
+(:func:`ctrlfric.refine`, through :func:`verify_sequence`) are judged by the
+same checks of the stick-slip simulation with the thresholds of
+:func:`acceptance_thresholds`.
 """
+
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.linalg import expm
 
 from .config import get
 from .intersample import fastest_period, points_per_interval
-from .simulate import simulate_friction
+from .manoeuvre import backward_travel
+from .simulate import FrictionResponseData, simulate_friction
 
-__all__ = ["propagate_zoh", "intersample_velocity", "backward_travel", "acceptance_thresholds",
-           "verify_input"]
+__all__ = ["Verification", "propagate_zoh", "intersample_velocity", "backward_travel",
+           "acceptance_thresholds", "verify_input", "verify_sequence"]
 
 
 def propagate_zoh(plant, time, inputs, initial_state, bias=0.0):
@@ -114,21 +121,66 @@ def intersample_velocity(plant, time, inputs, states, bias=0.0, points=None):
     return out
 
 
-def _scaled_error(plant, error, length, tf):
-    """Largest final-state error relative to L (positions) and L / t_f (velocities)."""
-    return float(np.max(np.abs(error) / plant.state_scale(length, length / tf)))
+@dataclass(frozen=True, eq=False)
+class Verification:
+    """The record of an independent verification.
 
-
-def backward_travel(time, velocity, length):
-    """Distance travelled against the manoeuvre (``velocity < 0``), relative to ``length``.
-
-    Examples
-    --------
-    >>> backward_travel([0.0, 1.0, 2.0], [1.0, -1.0, -1.0], 2.0)
-    0.5
+    Attributes
+    ----------
+    passed : bool
+        Every figure is within its threshold.
+    failures : list of str
+        What missed, as ``"<check> <value> > <limit>"`` (empty when passed).
+    thresholds : dict
+        The thresholds used (:func:`acceptance_thresholds`).
+    stiction : bool
+        The design holds the body stuck on some interval (stiction thresholds).
+    linear_error : float or None
+        Largest final-state error of the ZOH propagation of the LP input,
+        scaled by ``L`` and ``L / t_f`` (None for a refined sequence).
+    bounds_violation : float
+        Largest excursion of the inputs beyond the bounds, relative to
+        ``max|u|``.
+    min_frictional_velocity : float
+        Smallest frictional velocity at the samples in the direction of motion,
+        relative to ``L / t_f`` (of the simulation for a refined sequence).
+    min_intersample_velocity : float
+        The same between the samples on the intervals where the body slides
+        (``inf`` without friction or for a refined sequence).
+    nonlinear_final_state, nonlinear_final_state_error : ndarray
+        Final state of the stick-slip simulation and its difference from the
+        target.
+    nonlinear_scaled_error : float
+        Largest entry of that difference scaled by ``L`` and ``L / t_f``.
+    nonlinear_position_error : float
+        Largest final position error relative to ``L``.
+    nonlinear_backward_travel : float
+        Distance the frictional body slides against the manoeuvre, relative
+        to ``L``.
+    residual_energy : float or None
+        Kinetic plus spring energy left at ``t_f`` (J; None without M and K).
+    residual_energy_ratio : float or None
+        That energy relative to ``1/2 M_tot (L / t_f)^2``.
+    response : FrictionResponseData
+        The stick-slip simulation.
     """
-    v = np.asarray(velocity, float)
-    return float(np.sum(np.diff(time) * np.maximum(0.0, -0.5 * (v[1:] + v[:-1]))) / length)
+
+    passed: bool
+    failures: list
+    thresholds: dict
+    stiction: bool
+    linear_error: float | None
+    bounds_violation: float
+    min_frictional_velocity: float
+    min_intersample_velocity: float
+    nonlinear_final_state: np.ndarray
+    nonlinear_final_state_error: np.ndarray
+    nonlinear_scaled_error: float
+    nonlinear_position_error: float
+    nonlinear_backward_travel: float
+    residual_energy: float | None
+    residual_energy_ratio: float | None
+    response: FrictionResponseData
 
 
 def acceptance_thresholds(stiction, **overrides):
@@ -142,8 +194,8 @@ def acceptance_thresholds(stiction, **overrides):
         figures (see :func:`verify_input`).
     **overrides
         ``linear_rtol``, ``position_rtol``, ``energy_rtol``,
-        ``backward_rtol``, ``velocity_rtol``: values that replace the
-        defaults (None keeps the default).
+        ``backward_rtol``, ``velocity_rtol``, ``bounds_rtol``: values that
+        replace the defaults (None keeps the default).
 
     Returns
     -------
@@ -163,51 +215,66 @@ def acceptance_thresholds(stiction, **overrides):
         "energy_rtol": get(prefix + "energy_rtol"),
         "backward_rtol": get("verify.backward_rtol"),
         "velocity_rtol": get("verify.velocity_rtol"),
+        "bounds_rtol": get("verify.bounds_rtol"),
     }
     out.update({k: v for k, v in overrides.items() if v is not None})
     return out
 
 
-def verify_input(plant, sys, friction, time, raw_inputs, equivalent_inputs,
-                 initial_state, final_state, umin, umax, direction=1.0,
-                 linear_rtol=None, position_rtol=None, energy_rtol=None, stuck=None):
-    """Verify a designed input; return a dict of figures and ``passed``.
+def _nonlinear_checks(manoeuvre, response, tf, limits):
+    """Figures of a stick-slip simulation and the checks that judge them (one home)."""
+    plant = manoeuvre.plant
+    xn = response.final_state
+    error = xn - manoeuvre.final_state
+    backward = (manoeuvre.backward_travel(response.time, response.states)
+                if manoeuvre.friction is not None else 0.0)
+    figures = dict(nonlinear_final_state=xn, nonlinear_final_state_error=error,
+                   nonlinear_scaled_error=manoeuvre.scaled_error(xn, tf),
+                   nonlinear_position_error=manoeuvre.position_error(xn, tf),
+                   nonlinear_backward_travel=backward, residual_energy=None,
+                   residual_energy_ratio=None, response=response)
+    checks = [("nonlinear position error", figures["nonlinear_position_error"],
+               limits["position_rtol"])]
+    if manoeuvre.friction is not None:
+        checks.append(("backward travel", backward, limits["backward_rtol"]))
+    if plant.M is not None:
+        energy = plant.energy(xn, manoeuvre.final_state)
+        ratio = energy / manoeuvre.energy_reference(tf)
+        figures.update(residual_energy=energy, residual_energy_ratio=ratio)
+        # spring energy of a position error grows with the stiffness: the limit of the
+        # ratio grows with (w_max t_f)^2, like the energy of an error at the other limits
+        w2 = float(np.max(np.linalg.eigvals(np.linalg.solve(plant.M, plant.K)).real))
+        checks.append(("residual energy ratio", ratio,
+                       limits["energy_rtol"] * (1.0 + max(w2, 0.0) * tf ** 2)))
+    return figures, checks
+
+
+def _record(checks, limits, stiction, **figures):
+    failures = [f"{name} {value:.2e} > {limit:.0e}" for name, value, limit in checks
+                if not value <= limit]
+    return Verification(passed=not failures, failures=failures, thresholds=limits,
+                        stiction=stiction, **figures)
+
+
+def verify_input(manoeuvre, time, raw_inputs, equivalent_inputs, *, stuck=None,
+                 linear_rtol=None, position_rtol=None, energy_rtol=None):
+    """Verify a sampled input of a manoeuvre.
 
     Parameters
     ----------
-    plant : FrictionalPlant
-    sys : control.StateSpace
-        Plant handed to the nonlinear simulator.
-    friction : Friction or None
+    manoeuvre : Manoeuvre
+        Plant, friction, end states and bounds.
     time : ndarray, shape (N + 1,)
     raw_inputs, equivalent_inputs : ndarray, shape (N,)
         LP input and the equivalent input of Eq. (15).
-    initial_state, final_state : ndarray
-    umin, umax : float
-    direction : float
-        +1 or -1: sense in which the frictional body moves (sign of the bias).
-    linear_rtol, position_rtol, energy_rtol : float, optional
-        Acceptance thresholds replacing those of :func:`acceptance_thresholds`.
     stuck : ndarray of bool, shape (N,), optional
         Intervals on which the design holds the body by static friction.
+    linear_rtol, position_rtol, energy_rtol : float, optional
+        Acceptance thresholds replacing those of :func:`acceptance_thresholds`.
 
     Returns
     -------
-    dict
-        ``linear_error`` (largest scaled final-state error of the ZOH
-        propagation of the LP input), ``bounds_violation``,
-        ``min_frictional_velocity`` (at the samples, in the direction of
-        motion, relative to ``L / t_f``), ``min_intersample_velocity`` (the
-        same between samples, on the intervals where the body slides),
-        ``nonlinear_final_state`` and ``nonlinear_final_state_error`` (the
-        equivalent input through the stick-slip simulator),
-        ``nonlinear_position_error`` (largest position error relative to the
-        move length), ``nonlinear_backward_travel`` (distance the frictional
-        body slides against the manoeuvre, relative to the move length),
-        ``residual_energy`` (J, None without M and K),
-        ``residual_energy_ratio`` (relative to ``1/2 M_tot (L / t_f)^2``),
-        ``response`` (the simulation), ``thresholds``, ``failures`` (what
-        missed, empty when it passed) and ``passed``.
+    Verification
 
     Notes
     -----
@@ -239,83 +306,92 @@ def verify_input(plant, sys, friction, time, raw_inputs, equivalent_inputs,
     >>> import ctrlfric as cf
     >>> res = cf.design_rest_to_rest(cf.mass_spring_chain([1, 1], 1.0), [1, 1, 0, 0],
     ...                              umax=1, num_samples=60)
-    >>> args = (res.plant, res.sys, None, res.time)
-    >>> verify_input(*args, res.inputs, res.inputs_equivalent, res.initial_state,
-    ...              res.final_state, res.umin, res.umax)["failures"]
+    >>> verify_input(res.manoeuvre, res.time, res.inputs, res.inputs_equivalent).failures
     []
-    >>> verify_input(*args, 0.99 * res.inputs, 0.99 * res.inputs_equivalent,
-    ...              res.initial_state, res.final_state, res.umin, res.umax)["passed"]
+    >>> verify_input(res.manoeuvre, res.time, 0.99 * res.inputs,
+    ...              0.99 * res.inputs_equivalent).passed
     False
     """
-    x0 = np.asarray(initial_state, float)
-    xf = np.asarray(final_state, float)
+    m = manoeuvre
+    plant, friction = m.plant, m.friction
     stiction = stuck is not None and bool(np.any(stuck))
     limits = acceptance_thresholds(stiction, linear_rtol=linear_rtol,
                                    position_rtol=position_rtol, energy_rtol=energy_rtol)
     tf = float(time[-1] - time[0])
-    length = plant.move_length(x0, xf)
-    coulomb = friction.coulomb if friction is not None else 0.0
-    states = propagate_zoh(plant, time, raw_inputs, x0, bias=direction * coulomb)
-    linear_error = _scaled_error(plant, states[:, -1] - xf, length, tf)
-    span = max(abs(umin), abs(umax))
-    violation = float(max(0.0, np.max(raw_inputs) - umax, umin - np.min(raw_inputs),
-                          np.max(equivalent_inputs) - umax,
-                          umin - np.min(equivalent_inputs)) / span)
-    vscale = length / tf
-    vel = states[plant.velocity_index, 1:-1] * direction / vscale
+    bias = m.direction * m.coulomb
+    states = propagate_zoh(plant, time, raw_inputs, m.initial_state, bias=bias)
+    linear_error = m.scaled_error(states[:, -1], tf)
+    violation = m.bounds_violation(raw_inputs, equivalent_inputs)
+    vscale = m.length / tf
+    vel = m.direction * states[plant.velocity_index, 1:-1] / vscale
     between = np.inf
     if friction is not None:
-        V = direction * intersample_velocity(plant, time, raw_inputs, states,
-                                             bias=direction * coulomb) / vscale
+        V = m.direction * intersample_velocity(plant, time, raw_inputs, states,
+                                               bias=bias) / vscale
         sliding = np.ones(V.shape[1], dtype=bool) if stuck is None else ~np.asarray(stuck)
         if sliding.any():
             between = float(V[:, sliding].min())
-    resp = simulate_friction(sys, time, equivalent_inputs, friction, x0)
-    xn = resp.final_state
-    vn = direction * resp.states[plant.velocity_index]
-    backward = backward_travel(resp.time, vn, length) if friction is not None else 0.0
-    nl_error = xn - xf
-    if plant.M is not None:
-        pos_error = float(np.max(np.abs(nl_error[:plant.npositions])) / length)
-        energy = plant.energy(xn, xf)
-        energy_ref = 0.5 * plant.total_mass * (length / tf) ** 2
-        energy_ratio = energy / energy_ref
-    else:
-        pos_error = _scaled_error(plant, nl_error, length, tf)
-        energy, energy_ratio = None, None
-    checks = [
-        ("linear final-state error", linear_error, limits["linear_rtol"]),
-        ("input bounds", violation, 1e-9),
-        ("nonlinear position error", pos_error, limits["position_rtol"]),
-    ]
+    resp = simulate_friction(m.sys, time, equivalent_inputs, friction, m.initial_state)
+    figures, nonlinear = _nonlinear_checks(m, resp, tf, limits)
+    checks = [("linear final-state error", linear_error, limits["linear_rtol"]),
+              ("input bounds", violation, limits["bounds_rtol"]), nonlinear[0]]
     if friction is not None:
         checks += [
             ("negative sampled velocity", -min(vel.min(), 0.0) if vel.size else 0.0, 0.0),
             ("negative velocity between samples", -min(between, 0.0), limits["velocity_rtol"]),
-            ("backward travel", backward, limits["backward_rtol"]),
         ]
-    if energy_ratio is not None:
-        # spring energy of a position error grows with the stiffness: the limit of the
-        # ratio grows with (w_max t_f)^2, like the energy of an error at the other limits
-        w2 = float(np.max(np.linalg.eigvals(np.linalg.solve(plant.M, plant.K)).real))
-        checks.append(("residual energy ratio", energy_ratio,
-                       limits["energy_rtol"] * (1.0 + max(w2, 0.0) * tf ** 2)))
-    failures = [f"{name} {value:.2e} > {limit:.0e}" for name, value, limit in checks
-                if not value <= limit]
-    return {
-        "linear_error": linear_error,
-        "bounds_violation": violation,
-        "min_frictional_velocity": float(vel.min()) if vel.size else 0.0,
-        "min_intersample_velocity": between,
-        "nonlinear_final_state": xn,
-        "nonlinear_final_state_error": nl_error,
-        "nonlinear_position_error": pos_error,
-        "nonlinear_backward_travel": backward,
-        "residual_energy": energy,
-        "residual_energy_ratio": energy_ratio,
-        "response": resp,
-        "passed": not failures,
-        "failures": failures,
-        "stiction": stiction,
-        "thresholds": limits,
-    }
+    checks += nonlinear[1:]
+    return _record(checks, limits, stiction, linear_error=linear_error,
+                   bounds_violation=violation,
+                   min_frictional_velocity=float(vel.min()) if vel.size else 0.0,
+                   min_intersample_velocity=between, **figures)
+
+
+def verify_sequence(manoeuvre, sequence, *, dense_points=2000, backward_rtol=None):
+    """Verify a continuous-time input (a :class:`~ctrlfric.PulseSequence`).
+
+    The sequence runs through the stick-slip simulator on its breakpoints
+    and a uniform grid of ``dense_points``; it is judged by the checks of
+    :func:`verify_input` on the simulation (bounds, final position, residual
+    energy, backward travel) with the sliding thresholds: a sequence has
+    exact switch times, so the sampled model error of stiction designs does
+    not apply.
+
+    Parameters
+    ----------
+    manoeuvre : Manoeuvre
+    sequence : PulseSequence
+    dense_points : int
+    backward_rtol : float, optional
+        Backward travel allowed, relative to ``L`` (default
+        ``verify.refined_backward_rtol``, 1e-6: the sequence is verified on
+        the nonlinear model itself, so a brief reversal is simulated, not a
+        model error).
+
+    Returns
+    -------
+    Verification
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> sys = cf.mass_spring_chain([1.0], [])
+    >>> m = cf.Manoeuvre(sys, [1.0, 0.0], umax=1)
+    >>> bang = cf.PulseSequence([0.0, 1.0, 2.0], [1.0, -1.0])  # 1 m in 2 s, exactly
+    >>> verify_sequence(m, bang).passed
+    True
+    """
+    limits = acceptance_thresholds(False, backward_rtol=get("verify.refined_backward_rtol",
+                                                            backward_rtol))
+    grid = np.union1d(sequence.breakpoints, np.linspace(0.0, sequence.tf, dense_points))
+    u = sequence(grid[:-1] + 0.5 * np.diff(grid))
+    resp = simulate_friction(manoeuvre.sys, grid, u, manoeuvre.friction,
+                             manoeuvre.initial_state)
+    figures, nonlinear = _nonlinear_checks(manoeuvre, resp, sequence.tf, limits)
+    violation = manoeuvre.bounds_violation(sequence.amplitudes)
+    velocity = manoeuvre.direction * resp.states[manoeuvre.plant.velocity_index]
+    checks = [("input bounds", violation, limits["bounds_rtol"])] + nonlinear
+    return _record(checks, limits, False, linear_error=None, bounds_violation=violation,
+                   min_frictional_velocity=float(velocity.min() / (manoeuvre.length
+                                                                   / sequence.tf)),
+                   min_intersample_velocity=np.inf, **figures)

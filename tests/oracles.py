@@ -108,7 +108,13 @@ def velocity_between(A, B, time, u, states, bias, vel, points=8):
     return out
 
 
-def reference_feasible(case, tf, points=8, tol=1e-9):
+def _fine_points(A, dt, floor=8):
+    """Interior points per interval: 32 per period of the fastest mode, at least ``floor``."""
+    w = np.abs(np.linalg.eigvals(A)).max()
+    return int(min(512, max(floor, np.ceil(32 * w * dt / (2 * np.pi)))))
+
+
+def reference_feasible(case, tf, points=8, tol=1e-9, rounds=12):
     """Does the dense LP at ``tf`` have an input that reaches the target?
 
     Constraints (positive direction, mirrored as ctrlfric does): final state
@@ -116,7 +122,11 @@ def reference_feasible(case, tf, points=8, tol=1e-9):
     (central differences), frictional velocity ``>= eps`` at samples 2..N (Eq. 10) and
     ``>= 0`` at ``points - 1`` points inside every interval, breakaway
     (Eq. 11), bounds (Eq. 13 or 16).  Rows are scaled by the move length and
-    ``L / t_f``.  Returns the input or None.
+    ``L / t_f``.  The velocity of the answer is then checked on a fine grid
+    (32 points per period of the fastest mode); every interior point where it
+    is below ``-1e-8 L / t_f`` becomes another row and the LP is solved again
+    (at most ``rounds`` times), so an input is returned only when it keeps the
+    body moving forward in continuous time.  Returns the input or None.
     """
     A, B = chain_matrices(case)
     n = len(case.masses)
@@ -143,27 +153,48 @@ def reference_feasible(case, tf, points=8, tol=1e-9):
         ds = (ends[0][1] - ends[1][1]) / (2 * h)
         A_eq = np.vstack([A_eq, dS / scale[:, None]])
         b_eq = np.r_[b_eq, -ds / scale]
-    rows, rhs = [], []
-    if case.friction is not None:
-        eps = 1e-6 * L / tf
-        for k in range(1, N):  # velocity at sample k >= eps
-            rows.append(-S[k][vel])
-            rhs.append(s[k][vel] - eps)
-        for j in range(1, points):
-            Aj, Bj = _zoh(A, B, dt * j / points)
-            for k in range(N):
-                row = Aj[vel] @ S[k]
-                row[k] += Bj[vel]
-                rows.append(-row)
-                rhs.append(Aj[vel] @ s[k] - Bj[vel] * fc)
     bounds = [(lo, hi)] * N
-    if case.friction is not None:
-        bounds[0] = (max(lo, case.static * (1 + 1e-6)), hi)
-    A_ub = np.array(rows) / (L / tf) if rows else None
-    b_ub = np.array(rhs) / (L / tf) if rows else None
-    res = linprog(np.zeros(N), A_ub=A_ub, b_ub=b_ub, A_eq=A_eq, b_eq=b_eq, bounds=bounds,
-                  method="highs", options={"primal_feasibility_tolerance": tol})
-    return res.x if res.status == 0 else None
+    if case.friction is None:
+        res = linprog(np.zeros(N), A_eq=A_eq, b_eq=b_eq, bounds=bounds, method="highs",
+                      options={"primal_feasibility_tolerance": tol})
+        return res.x if res.status == 0 else None
+    bounds[0] = (max(lo, case.static * (1 + 1e-6)), hi)
+    rows = [-S[k][vel] for k in range(1, N)]  # velocity at sample k >= eps
+    rhs = [s[k][vel] - 1e-6 * L / tf for k in range(1, N)]
+
+    def interior(frac, k):  # velocity at t_k + frac dt is row @ u + const
+        Aj, Bj = _zoh(A, B, dt * frac)
+        row = Aj[vel] @ S[k]
+        row[k] += Bj[vel]
+        return row, Aj[vel] @ s[k] - Bj[vel] * fc
+
+    for j in range(1, points):
+        for k in range(N):
+            row, const = interior(j / points, k)
+            rows.append(-row)
+            rhs.append(const)
+    fine = _fine_points(A, dt)
+    fracs = np.arange(1, fine) / fine
+    flows = [_zoh(A, B, dt * f) for f in fracs]
+    for _ in range(rounds):
+        res = linprog(np.zeros(N), A_ub=np.array(rows) / (L / tf),
+                      b_ub=np.array(rhs) / (L / tf), A_eq=A_eq, b_eq=b_eq, bounds=bounds,
+                      method="highs", options={"primal_feasibility_tolerance": tol})
+        if res.status != 0:
+            return None
+        u = res.x
+        x = np.einsum("kij,j->ki", S[:N], u) + s[:N]  # states at the samples
+        added = 0
+        for f, (Aj, Bj) in zip(fracs, flows, strict=True):
+            v = x @ Aj[vel] + Bj[vel] * (u - fc)
+            for k in np.flatnonzero(v < -1e-8 * L / tf):
+                row, const = interior(f, k)
+                rows.append(-row)
+                rhs.append(const)
+                added += 1
+        if not added:
+            return u
+    return None
 
 
 def check_success(case, res):

@@ -16,7 +16,7 @@ def _check_design(res, ex, d, positive):
     assert res.inputs_equivalent.min() >= lo - tol
     assert res.inputs[0] >= fr.static                       # Eq. (11)
     assert res.frictional_velocity[1:-1].min() >= 0         # Eq. (10)
-    assert res.verification["nonlinear_backward_travel"] < 1e-4
+    assert res.verification.nonlinear_backward_travel < 1e-4
     # independent: integrate the equivalent input with solve_ivp through the stick-slip model
     sim = cf.simulate_friction(res.sys, res.time, res.inputs_equivalent, fr, method="ivp")
     target = cf.rigid_translation(res.sys, d)

@@ -82,7 +82,7 @@ def test_backward_sliding_design_is_not_a_success():
     error = np.max(np.abs(sim.final_state[:3] - d)) / d
     # the independent simulator agrees with the verdict: beyond the stated 1e-3 L
     assert res.success is False and error > 1e-3
-    assert res.verification["nonlinear_backward_travel"] <= 1e-9
+    assert res.verification.nonlinear_backward_travel <= 1e-9
 
 
 def test_touching_stick_design_is_verified_on_the_ivp_simulator():

@@ -12,25 +12,23 @@ from ctrlfric.verify import backward_travel, intersample_velocity, propagate_zoh
 
 
 def _check(res, raw, eq):
-    return verify_input(res.plant, res.sys, res.friction, res.time, raw, eq,
-                        res.initial_state, res.final_state, res.umin, res.umax,
-                        direction=res.direction, stuck=res.stuck)
+    return verify_input(res.manoeuvre, res.time, raw, eq, stuck=res.stuck)
 
 
 def test_design_passes_its_own_check(paper_designs):
     res = paper_designs[(0.1, False)]
     v = _check(res, res.inputs, res.inputs_equivalent)
-    assert v["passed"] and not v["failures"]
-    assert v["nonlinear_position_error"] <= 1e-6 and v["residual_energy_ratio"] <= 1e-10
+    assert v.passed and not v.failures
+    assert v.nonlinear_position_error <= 1e-6 and v.residual_energy_ratio <= 1e-10
 
 
 @pytest.mark.parametrize("scale", [1 + 1e-4, 1 - 1e-4])
 def test_perturbed_input_fails(paper_designs, scale):
     res = paper_designs[(0.1, False)]
     v = _check(res, res.inputs * scale, res.inputs_equivalent * scale)
-    assert not v["passed"]
-    assert any("linear final-state error" in f for f in v["failures"])
-    assert any("nonlinear position error" in f for f in v["failures"])
+    assert not v.passed
+    assert any("linear final-state error" in f for f in v.failures)
+    assert any("nonlinear position error" in f for f in v.failures)
 
 
 def test_one_sample_off_fails(paper_designs):
@@ -39,8 +37,8 @@ def test_one_sample_off_fails(paper_designs):
     k = int(np.argmax(eq))  # drop one full-force sample of the first pulse
     raw[k] = eq[k] = 0.0
     v = _check(res, raw, eq)
-    assert not v["passed"] and v["nonlinear_position_error"] > 1e-3
-    assert any("residual energy ratio" in f for f in v["failures"])
+    assert not v.passed and v.nonlinear_position_error > 1e-3
+    assert any("residual energy ratio" in f for f in v.failures)
 
 
 def test_backward_sliding_between_samples_fails():
@@ -65,7 +63,7 @@ def test_tightened_threshold_warns_and_fails():
             res = cf.design_rest_to_rest(sys, cf.rigid_translation(sys, 0.001), umax=500,
                                          friction=cf.Friction(137, 111), num_samples=100)
     assert not res.success and "nonlinear position error" in res.message
-    assert res.verification["thresholds"]["position_rtol"] == 1e-12
+    assert res.verification.thresholds["position_rtol"] == 1e-12
 
 
 def test_cli_exit_code_3_when_verification_fails(capsys):
@@ -91,9 +89,8 @@ def test_velocity_between_samples_check_fails_where_the_body_would_reverse(paper
     # Judged as if the body slid everywhere (no stuck mask), the check must fire.
     res = paper_designs[(0.001, False)]
     held = _check(res, res.inputs, res.inputs_equivalent)
-    assert held["passed"]
-    slid = verify_input(res.plant, res.sys, res.friction, res.time, res.inputs,
-                        res.inputs_equivalent, res.initial_state, res.final_state, res.umin,
-                        res.umax, direction=res.direction, stuck=None)
-    assert slid["min_intersample_velocity"] < -1e-8
-    assert any("negative velocity between samples" in f for f in slid["failures"])
+    assert held.passed
+    slid = verify_input(res.manoeuvre, res.time, res.inputs, res.inputs_equivalent,
+                        stuck=None)
+    assert slid.min_intersample_velocity < -1e-8
+    assert any("negative velocity between samples" in f for f in slid.failures)
