@@ -5,7 +5,7 @@ systems with friction: linear programming approach" (Optimal Control
 Applications and Methods, 2004).
 """
 
-from . import config, paper, plant
+from . import config, paper, plant, plots
 from .baseline import rigid_body_pulse
 from .chain import MassSpringChain, mass_spring_chain
 from .compare import PulseComparison, compare_pulse_designs
@@ -23,13 +23,14 @@ from .exceptions import (
 )
 from .friction import Friction
 from .manoeuvre import Manoeuvre
+from .plots import residual_energy_plot
 from .pulses import PulseSequence
 from .refine import RefinedDesign, refine
 from .result import DesignResult
 from .robust import RangeRobustness
 from .sensitivity import SensitivityModel, augment_sensitivity
 from .simulate import FrictionResponseData, simulate_friction
-from .sweep import residual_energy_plot, residual_energy_sweep
+from .sweep import residual_energy_sweep
 from .switching import SwitchingMap, classify_region, switching_map
 from .tradeoff import RobustTradeoff, robust_tradeoff
 
@@ -47,5 +48,5 @@ __all__ = [
     "robust_tradeoff", "RobustTradeoff",
     "CtrlfricError", "ModelError", "NonCollocatedError", "InfeasibleError", "SolverError",
     "VerificationWarning", "SamplingWarning",
-    "config", "paper", "plant",
+    "config", "paper", "plant", "plots",
 ]

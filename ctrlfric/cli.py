@@ -180,8 +180,7 @@ def _map(args, out):
         import matplotlib
 
         matplotlib.use("Agg")
-        fig = m.plot()
-        fig.savefig(args.out, dpi=90)
+        m.plot().figure.savefig(args.out, dpi=90)
         out.write(f"wrote {args.out}\n")
     return 0 if m.success.all() else EXIT_NOT_VERIFIED
 
@@ -216,9 +215,9 @@ def _paper(args, out):
         if args.out:
             f = res.plot(title=f"{fig}: d = {d} m, {'positive' if positive else 'bipolar'}")
             name = fig.lower().replace(" ", "").replace("figures", "fig").replace("figure", "fig")
-            f.savefig(os.path.join(args.out, f"{name}_{'pos' if positive else 'bip'}.png"),
-                      dpi=90)
-            plt.close(f)
+            f.figure.savefig(os.path.join(args.out, f"{name}_{'pos' if positive else 'bip'}.png"),
+                             dpi=90)
+            plt.close(f.figure)
     return 0 if ok else EXIT_NOT_VERIFIED
 
 

@@ -7,8 +7,11 @@ import numpy as np
 from .baseline import rigid_body_pulse
 from .design import design_rest_to_rest, rigid_translation
 from .energy import residual_energy
+from .paper import two_mass_example
 from .plant import chain_from_statespace
+from .plots import pulse_comparison_plot
 from .pulses import PulseSequence
+from .refine import refine
 from .simulate import simulate_friction
 
 __all__ = ["compare_pulse_designs", "PulseComparison"]
@@ -70,29 +73,9 @@ class PulseComparison:
                              f"{self.final_position_error[i, j]:>11.3e}")
         return "\n".join(lines)
 
-    def plot(self):
-        """Figure 16: inputs (left) and responses on each plant; return the figure."""
-        import matplotlib.pyplot as plt
-
-        n = len(self.names)
-        fig, axes = plt.subplots(n, 1 + len(self.plants), figsize=(11, 2.6 * n), squeeze=False)
-        for i, name in enumerate(self.names):
-            self.inputs[i].plot(ax=axes[i, 0], color="C0")
-            axes[i, 0].set_title(name, fontsize="small")
-            for j, (label, _) in enumerate(self.plants):
-                r = self.responses[i][j]
-                ax = axes[i, j + 1]
-                ax.plot(r.time, r.states[0], label="x1")
-                ax.plot(r.time, r.states[1], label="x2")
-                ax.axhline(self.distance, color="0.7", lw=0.8)
-                ax.set_title(f"{label}: E = {self.residual_energy[i, j]:.2e} J",
-                             fontsize="small")
-                ax.set_xlabel("time (s)")
-                if j == 0:
-                    ax.legend(fontsize="small")
-        fig.tight_layout()
-        return fig
-
+    def plot(self, ax=None):
+        """Figure 16 (:func:`ctrlfric.plots.pulse_comparison_plot`)."""
+        return pulse_comparison_plot(self, ax=ax)
 
 def compare_pulse_designs(example=None, distance=0.001, stiffness_error=0.2, *,
                           num_samples=400, refined=False):
@@ -130,8 +113,6 @@ def compare_pulse_designs(example=None, distance=0.001, stiffness_error=0.2, *,
     >>> cmp.residual_energy.shape
     (3, 2)
     """
-    from .paper import two_mass_example
-    from .refine import refine
 
     ex = example or two_mass_example()
     sys = ex.sys

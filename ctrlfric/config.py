@@ -18,6 +18,8 @@ Examples
 import contextlib
 import contextvars
 
+from .exceptions import CtrlfricError
+
 __all__ = ["defaults", "reset_defaults", "use"]
 
 _BUILTIN = {
@@ -109,7 +111,6 @@ def use(**overrides):
     """
     unknown = set(overrides) - set(_BUILTIN)
     if unknown:
-        from .exceptions import CtrlfricError
 
         raise CtrlfricError(f"unknown ctrlfric default(s) {sorted(unknown)}; "
                             f"known keys are {sorted(_BUILTIN)}")

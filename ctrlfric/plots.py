@@ -1,16 +1,66 @@
-"""Figures of designs and simulations; matplotlib is imported lazily."""
+"""Every figure of ctrlfric, python-control style.
+
+Each ``*_plot`` function takes the result it draws, an optional ``ax=``
+(one :class:`matplotlib.axes.Axes`, or an array of the shape the plot needs)
+and returns a :class:`control.ControlPlot` whose ``lines`` array has the
+shape of its ``axes``.  The ``.plot()`` methods of the results call these
+functions.  ``plt.show()`` is never called; matplotlib is imported when a plot
+is drawn.
+
+Examples
+--------
+>>> import ctrlfric as cf
+>>> res = cf.design_rest_to_rest(cf.mass_spring_chain([1, 1], 1.0), [1, 1, 0, 0],
+...                              umax=1, num_samples=40)
+>>> cplt = cf.plots.design_plot(res)
+>>> cplt.axes.shape, cplt.axes[0, 0].get_ylabel()
+((3, 1), 'input u (N)')
+"""
 
 import numpy as np
+from control import ControlPlot
 
-__all__ = ["design_plot"]
+from .exceptions import CtrlfricError
+from .sweep import residual_energy_sweep
+
+__all__ = ["design_plot", "pulse_sequence_plot", "refined_plot", "switching_map_plot",
+           "pulse_comparison_plot", "tradeoff_plot", "residual_energy_plot"]
 
 
-def design_plot(result, *, nonlinear=True, title=None, figsize=(7, 7)):
-    """Draw a design like the paper's Figures 3-9.
+def _axes(ax, shape, figsize):
+    """The figure and a ``shape`` array of axes: new ones, or the caller's ``ax``."""
+    if ax is None:
+        import matplotlib.pyplot as plt
 
-    Three panels: the raw LP input and the equivalent input (Eq. 15), the
-    displacements, and the velocities, with the nonlinear stick-slip
-    simulation of the equivalent input dashed.
+        fig, axes = plt.subplots(*shape, figsize=figsize, squeeze=False)
+        return fig, axes, True
+    axes = np.asarray(ax, dtype=object)
+    if axes.size != shape[0] * shape[1]:
+        raise CtrlfricError(f"this plot draws on {shape[0]} x {shape[1]} axes; give ax= as "
+                            f"an array of that shape, got {axes.size} axes")
+    axes = axes.reshape(shape)
+    return axes.flat[0].figure, axes, False
+
+
+def _result(fig, axes, legend=None):
+    lines = np.empty(axes.shape, dtype=object)
+    for idx, a in np.ndenumerate(axes):
+        lines[idx] = list(a.get_lines())
+    return ControlPlot(lines, axes, fig, legend=legend)
+
+
+def _held(values):
+    """Sample values held on each interval, with the last repeated (for ``step``)."""
+    v = np.asarray(values, float)
+    return np.r_[v, v[-1]]
+
+
+def design_plot(result, *, nonlinear=True, title=None, ax=None, figsize=(7, 7)):
+    """Input, displacements and velocities of a design (paper Figures 3-9).
+
+    Three panels: the raw LP input and the equivalent input (Eq. 15) as
+    steps, the displacements, and the velocities at the samples, with the
+    stick-slip simulation of the equivalent input dashed.
 
     Parameters
     ----------
@@ -18,39 +68,232 @@ def design_plot(result, *, nonlinear=True, title=None, figsize=(7, 7)):
     nonlinear : bool
         Overlay the stick-slip simulation.
     title : str, optional
+        Figure title; default ``t_f`` and ``N``.
+    ax : array of 3 matplotlib Axes, optional
+        Panels to draw in (top to bottom).
     figsize : tuple
+        Size of a new figure.
 
     Returns
     -------
-    matplotlib.figure.Figure
+    control.ControlPlot
+        ``lines[0, 0]``: LP input, equivalent input; ``lines[1, 0]`` and
+        ``lines[2, 0]``: one LP trace per mass (then the simulated ones).
     """
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(3, 1, sharex=True, figsize=figsize)
+    fig, axes, new = _axes(ax, (3, 1), figsize)
     t = result.time
-    ax = axes[0]
-    ax.step(t, np.r_[result.inputs, result.inputs[-1]], where="post", color="0.6",
-            label="LP input")
-    ax.step(t, np.r_[result.inputs_equivalent, result.inputs_equivalent[-1]], where="post",
-            color="C0", label="equivalent input")
-    ax.set_ylabel("u (N)")
-    ax.legend(loc="best", fontsize="small")
+    top, mid, bottom = axes[:, 0]
+    top.step(t, _held(result.inputs), where="post", color="0.6", label="LP input")
+    top.step(t, _held(result.inputs_equivalent), where="post", color="C0",
+             label="equivalent input")
+    top.set_ylabel("input u (N)")
     plant = result.plant
     n = plant.npositions or result.states.shape[0] // 2
     labels = result.sys.state_labels
     resp = result.nonlinear_response if nonlinear else None
     for i in range(n):
-        axes[1].plot(t, result.states[i], color=f"C{i}", label=labels[i])
-        axes[2].plot(t, result.states[n + i], color=f"C{i}", label=labels[n + i])
-        if resp is not None:
-            axes[1].plot(resp.time, resp.states[i], "--", color=f"C{i}", lw=0.8)
-            axes[2].plot(resp.time, resp.states[n + i], "--", color=f"C{i}", lw=0.8)
-    axes[1].set_ylabel("displacement (m)")
-    axes[2].set_ylabel("velocity (m/s)")
-    axes[2].set_xlabel("time (s)")
-    for a in axes[1:]:
-        a.legend(loc="best", fontsize="small")
-    fig.suptitle(title or f"t_f = {result.tf:.4f} s, N = {result.num_samples}"
-                 + (" (dashed: stick-slip simulation)" if resp is not None else ""))
-    fig.tight_layout()
-    return fig
+        mid.plot(t, result.states[i], color=f"C{i}", label=labels[i])
+        bottom.plot(t, result.states[n + i], color=f"C{i}", label=labels[n + i])
+    if resp is not None:
+        for i in range(n):
+            mid.plot(resp.time, resp.states[i], "--", color=f"C{i}", lw=0.8)
+            bottom.plot(resp.time, resp.states[n + i], "--", color=f"C{i}", lw=0.8)
+    mid.set_ylabel("displacement (m)")
+    bottom.set_ylabel("velocity (m/s)")
+    bottom.set_xlabel("time (s)")
+    legends = np.array([a.legend(loc="best", fontsize="small") for a in axes[:, 0]])
+    if new or title is not None:
+        fig.suptitle(title or f"t_f = {result.tf:.4f} s, N = {result.num_samples}"
+                     + (" (dashed: stick-slip simulation)" if resp is not None else ""))
+    if new:
+        fig.tight_layout()
+    return _result(fig, axes, legends)
+
+
+def pulse_sequence_plot(sequence, *, ax=None, **kwargs):
+    """A :class:`~ctrlfric.PulseSequence` as a step line.
+
+    Parameters
+    ----------
+    sequence : PulseSequence
+    ax : matplotlib Axes, optional
+    **kwargs
+        Passed to :meth:`matplotlib.axes.Axes.step` (``color``, ``label``).
+
+    Returns
+    -------
+    control.ControlPlot
+        One line: the amplitudes held from each breakpoint.
+    """
+    fig, axes, _ = _axes(ax, (1, 1), (6, 3))
+    a = axes[0, 0]
+    a.step(sequence.breakpoints, _held(sequence.amplitudes), where="post", **kwargs)
+    a.set_xlabel("time (s)")
+    a.set_ylabel("input u (N)")
+    return _result(fig, axes)
+
+
+def refined_plot(refined, *, ax=None):
+    """The refined input over the sampled equivalent input it came from.
+
+    Parameters
+    ----------
+    refined : RefinedDesign
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    control.ControlPlot
+        Two lines: the sampled equivalent input, the refined sequence.
+    """
+    fig, axes, _ = _axes(ax, (1, 1), (6, 3))
+    a = axes[0, 0]
+    d = refined.design
+    a.step(d.time, _held(d.inputs_equivalent), where="post", color="0.6",
+           label=f"sampled, t_f = {d.tf:.6f} s")
+    pulse_sequence_plot(refined.pulses, ax=a, color="C0",
+                        label=f"refined, t_f = {refined.tf:.6f} s")
+    legend = a.legend(fontsize="small")
+    return _result(fig, axes, np.array([[legend]]))
+
+
+def switching_map_plot(switching, *, ax=None):
+    """Switch times and ``t_f`` against the displacement, regions shaded (Figure 10).
+
+    Parameters
+    ----------
+    switching : SwitchingMap
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    control.ControlPlot
+        One line per switch time ``t1, t2, ...`` (NaN where a design has
+        fewer), then ``t_f``.
+    """
+    fig, axes, _ = _axes(ax, (1, 1), (7, 4.5))
+    a = axes[0, 0]
+    d = switching.distances
+    nmax = max((len(s) for s in switching.switch_times), default=0)
+    for j in range(nmax):
+        ys = np.array([s[j] if len(s) > j else np.nan for s in switching.switch_times])
+        a.plot(d, ys, "o-", ms=3, label=f"t{j + 1}")
+    a.plot(d, switching.tf, "k.-", label="t_f")
+    colors = {"I": "C0", "II": "C1", "III": "C2"}
+    for i, r in enumerate(switching.regions):
+        lo = d[i] if i == 0 else np.sqrt(d[i - 1] * d[i])
+        hi = d[i] if i == len(d) - 1 else np.sqrt(d[i] * d[i + 1])
+        a.axvspan(lo, hi, color=colors[r], alpha=0.12, lw=0)
+    for r in colors:
+        idx = [i for i, x in enumerate(switching.regions) if x == r]
+        if idx:
+            a.text(np.sqrt(d[idx[0]] * d[idx[-1]]), a.get_ylim()[1] * 0.95, f"Region {r}",
+                   ha="center", va="top")
+    a.set_xscale("log")
+    a.set_xlabel("displacement d (m)")
+    a.set_ylabel("time (s)")
+    legend = a.legend(fontsize="small", loc="upper left")
+    return _result(fig, axes, np.array([[legend]]))
+
+
+def pulse_comparison_plot(comparison, *, ax=None):
+    """Figure 16: each design's input (left) and its responses on each plant.
+
+    Parameters
+    ----------
+    comparison : PulseComparison
+    ax : array of matplotlib Axes, optional
+        Shape ``(designs, 1 + plants)``.
+
+    Returns
+    -------
+    control.ControlPlot
+        ``lines[i, 0]``: input ``i``; ``lines[i, 1 + j]``: ``x1``, ``x2`` on
+        plant ``j``.
+    """
+    n, m = len(comparison.names), len(comparison.plants)
+    fig, axes, new = _axes(ax, (n, 1 + m), (11, 2.6 * n))
+    for i, name in enumerate(comparison.names):
+        pulse_sequence_plot(comparison.inputs[i], ax=axes[i, 0], color="C0")
+        axes[i, 0].set_title(name, fontsize="small")
+        for j, (label, _) in enumerate(comparison.plants):
+            r = comparison.responses[i][j]
+            a = axes[i, j + 1]
+            a.plot(r.time, r.states[0], label="x1")
+            a.plot(r.time, r.states[1], label="x2")
+            a.axhline(comparison.distance, color="0.7", lw=0.8)
+            a.set_title(f"{label}: E = {comparison.residual_energy[i, j]:.2e} J",
+                        fontsize="small")
+            a.set_xlabel("time (s)")
+            a.set_ylabel("displacement (m)")
+            if i == 0 and j == 0:
+                a.legend(fontsize="small")
+    if new:
+        fig.tight_layout()
+    return _result(fig, axes)
+
+
+def tradeoff_plot(tradeoff, *, ax=None):
+    """Final time against worst-case residual energy (range-robust vs sensitivity).
+
+    Parameters
+    ----------
+    tradeoff : RobustTradeoff
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    control.ControlPlot
+        The range-robust line first, then one marker per other design.
+    """
+    fig, axes, _ = _axes(ax, (1, 1), (6, 4))
+    a = axes[0, 0]
+    rng = [i for i, lab in enumerate(tradeoff.labels) if lab.startswith("range")]
+    a.semilogy(tradeoff.tf[rng], tradeoff.worst_energy[rng], "o-", label="range-robust LP")
+    for i, lab in enumerate(tradeoff.labels):
+        if not lab.startswith("range"):
+            a.semilogy(tradeoff.tf[i], tradeoff.worst_energy[i], "s", ms=8, label=lab)
+    a.set_xlabel("final time t_f (s)")
+    a.set_ylabel("worst residual energy over the range (J)")
+    legend = a.legend(fontsize="small")
+    return _result(fig, axes, np.array([[legend]]))
+
+
+def residual_energy_plot(results, parameter="k", factors=None, labels=None, ax=None):
+    """Residual energy against parameter error for several designs (Figure 12).
+
+    Parameters
+    ----------
+    results : list of DesignResult
+    parameter : str
+        Chain parameter that is in error (``'k'`` every spring, ``'m2'`` ...).
+    factors : array_like, optional
+        Parameter multipliers (see :func:`ctrlfric.residual_energy_sweep`).
+    labels : list of str, optional
+        One per design; default ``'desensitized'`` or ``'regular'``.
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    control.ControlPlot
+        One line per design: error in percent against the energy (J).
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> sys = cf.mass_spring_chain([1, 1], 1.0)
+    >>> res = cf.design_rest_to_rest(sys, [1, 1, 0, 0], umax=1, num_samples=60)
+    >>> cplt = cf.residual_energy_plot([res], 'k', [0.9, 1.1])
+    >>> cplt.axes[0, 0].get_xlabel()
+    'error in k (%)'
+    """
+    fig, axes, _ = _axes(ax, (1, 1), (6, 4))
+    a = axes[0, 0]
+    for i, res in enumerate(results):
+        f, e = residual_energy_sweep(res, parameter, factors)
+        label = labels[i] if labels else ("desensitized" if res.sensitivity else "regular")
+        a.semilogy(100 * (f - 1), np.maximum(e, 1e-300), "o-", label=label)
+    a.set_xlabel(f"error in {parameter} (%)")
+    a.set_ylabel("residual energy (J)")
+    legend = a.legend(fontsize="small")
+    return _result(fig, axes, np.array([[legend]]))

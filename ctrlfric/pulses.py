@@ -10,6 +10,7 @@ import json
 import numpy as np
 
 from .exceptions import CtrlfricError
+from .plots import pulse_sequence_plot
 from .validation import finite_array
 
 __all__ = ["PulseSequence", "BANG", "OFF", "COMPENSATION", "TRANSITION"]
@@ -325,13 +326,5 @@ class PulseSequence:
     __str__ = table
 
     def plot(self, ax=None, **kwargs):
-        """Draw the input as a step line; return the axes."""
-        import matplotlib.pyplot as plt
-
-        if ax is None:
-            _, ax = plt.subplots()
-        ax.step(self.breakpoints, np.r_[self.amplitudes, self.amplitudes[-1]], where="post",
-                **kwargs)
-        ax.set_xlabel("time (s)")
-        ax.set_ylabel("input u (N)")
-        return ax
+        """Draw the input as a step line (:func:`ctrlfric.plots.pulse_sequence_plot`)."""
+        return pulse_sequence_plot(self, ax=ax, **kwargs)

@@ -50,8 +50,8 @@ from scipy.optimize import OptimizeResult, least_squares, minimize
 
 from .config import get
 from .exceptions import CtrlfricError
+from .plots import refined_plot
 from .pulses import BANG, COMPENSATION, OFF, PulseSequence
-from .result import DesignResult
 from .simulate import simulate_friction
 from .verify import verify_sequence
 
@@ -124,17 +124,8 @@ class RefinedDesign(OptimizeResult):
     """
 
     def plot(self, ax=None):
-        """Draw the refined and the sampled equivalent input; return the figure."""
-        import matplotlib.pyplot as plt
-
-        if ax is None:
-            _, ax = plt.subplots()
-        d = self.design
-        ax.step(d.time, np.r_[d.inputs_equivalent, d.inputs_equivalent[-1]], where="post",
-                color="0.6", label=f"sampled, t_f = {d.tf:.6f} s")
-        self.pulses.plot(ax=ax, color="C0", label=f"refined, t_f = {self.tf:.6f} s")
-        ax.legend()
-        return ax.figure
+        """The refined over the sampled input (:func:`ctrlfric.plots.refined_plot`)."""
+        return refined_plot(self, ax=ax)
 
     def __repr__(self):
         return (f"RefinedDesign(success={self.success}, method={self.method!r}, "
@@ -590,7 +581,7 @@ def refine(result, method="auto", *, max_seconds=None, max_iter=50, tol=1e-12,
     >>> [round(float(t), 5) for t in ref.switch_times], round(ref.tf, 5)
     ([1.00268, 2.10893, 3.21519], 4.21787)
     """
-    if not isinstance(result, DesignResult):
+    if not all(hasattr(result, name) for name in ("manoeuvre", "augmentation", "pulses")):
         raise CtrlfricError(f"refine needs a DesignResult from cf.design_rest_to_rest, got "
                             f"{type(result).__name__}")
     if result.robust is not None:

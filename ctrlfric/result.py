@@ -6,7 +6,9 @@ import control as ct
 import numpy as np
 
 from .exceptions import VerificationWarning
+from .plots import design_plot
 from .pulses import PulseSequence
+from .refine import refine
 from .robust import MultiModel
 from .sensitivity import SensitivityModel
 
@@ -211,8 +213,6 @@ class DesignResult:
 
     def refine(self, **kwargs):
         """Exact switch times for this design (see :func:`ctrlfric.refine`)."""
-        from .refine import refine
-
         return refine(self, **kwargs)
 
     def summary(self):
@@ -259,11 +259,9 @@ class DesignResult:
     def plot(self, **kwargs):
         """Plot input, displacements and velocities (paper Figures 3-9).
 
-        Returns the :class:`matplotlib.figure.Figure`; ``plt.show()`` is not
-        called.  Keyword arguments go to :func:`ctrlfric.plots.design_plot`.
+        Keyword arguments go to :func:`ctrlfric.plots.design_plot`; returns
+        its :class:`control.ControlPlot`.  ``plt.show()`` is not called.
         """
-        from .plots import design_plot
-
         return design_plot(self, **kwargs)
 
     def __repr__(self):

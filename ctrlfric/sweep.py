@@ -7,7 +7,7 @@ from .exceptions import CtrlfricError
 from .plant import chain_from_statespace
 from .simulate import simulate_friction
 
-__all__ = ["residual_energy_sweep", "residual_energy_plot"]
+__all__ = ["residual_energy_sweep"]
 
 
 def residual_energy_sweep(result, parameter="k", factors=None, *, friction=None):
@@ -54,42 +54,3 @@ def residual_energy_sweep(result, parameter="k", factors=None, *, friction=None)
                                 friction, result.initial_state)
         energies.append(residual_energy(plant, sim.final_state, result.final_state))
     return factors, np.asarray(energies)
-
-
-def residual_energy_plot(results, parameter="k", factors=None, labels=None, ax=None):
-    """Plot residual energy against parameter error for several designs (Figure 12).
-
-    Parameters
-    ----------
-    results : list of DesignResult
-    parameter : str
-    factors : array_like, optional
-    labels : list of str, optional
-    ax : matplotlib axes, optional
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-
-    Examples
-    --------
-    >>> import ctrlfric as cf
-    >>> sys = cf.mass_spring_chain([1, 1], 1.0)
-    >>> res = cf.design_rest_to_rest(sys, [1, 1, 0, 0], umax=1, num_samples=60)
-    >>> fig = cf.residual_energy_plot([res], 'k', [0.9, 1.1])
-    >>> fig.axes[0].get_xlabel()
-    'error in k (%)'
-    """
-    import matplotlib.pyplot as plt
-
-    if ax is None:
-        _, ax = plt.subplots()
-    for i, res in enumerate(results):
-        f, e = residual_energy_sweep(res, parameter, factors)
-        label = labels[i] if labels else ("desensitized" if res.sensitivity
-                                          else "regular")
-        ax.semilogy(100 * (f - 1), np.maximum(e, 1e-300), "o-", label=label)
-    ax.set_xlabel(f"error in {parameter} (%)")
-    ax.set_ylabel("residual energy (J)")
-    ax.legend()
-    return ax.figure

@@ -7,6 +7,7 @@ import numpy as np
 from .design import design_rest_to_rest, rigid_translation
 from .exceptions import CtrlfricError
 from .parallel import map_sweep
+from .plots import switching_map_plot
 from .pulses import COMPENSATION
 
 __all__ = ["switching_map", "SwitchingMap", "classify_region"]
@@ -96,32 +97,8 @@ class SwitchingMap:
         return "\n".join(lines)
 
     def plot(self, ax=None):
-        """Switch times and t_f against displacement, regions shaded; return the figure."""
-        import matplotlib.pyplot as plt
-
-        if ax is None:
-            _, ax = plt.subplots(figsize=(7, 4.5))
-        d = self.distances
-        nmax = max((len(s) for s in self.switch_times), default=0)
-        for j in range(nmax):
-            ys = np.array([s[j] if len(s) > j else np.nan for s in self.switch_times])
-            ax.plot(d, ys, "o-", ms=3, label=f"t{j + 1}")
-        ax.plot(d, self.tf, "k.-", label="t_f")
-        colors = {"I": "C0", "II": "C1", "III": "C2"}
-        for i, r in enumerate(self.regions):
-            lo = d[i] if i == 0 else np.sqrt(d[i - 1] * d[i])
-            hi = d[i] if i == len(d) - 1 else np.sqrt(d[i] * d[i + 1])
-            ax.axvspan(lo, hi, color=colors[r], alpha=0.12, lw=0)
-        for r in REGIONS:
-            idx = [i for i, x in enumerate(self.regions) if x == r]
-            if idx:
-                ax.text(np.sqrt(d[idx[0]] * d[idx[-1]]), ax.get_ylim()[1] * 0.95,
-                        f"Region {r}", ha="center", va="top")
-        ax.set_xscale("log")
-        ax.set_xlabel("displacement d (m)")
-        ax.set_ylabel("time (s)")
-        ax.legend(fontsize="small", loc="upper left")
-        return ax.figure
+        """Switch times and t_f against d (:func:`ctrlfric.plots.switching_map_plot`)."""
+        return switching_map_plot(self, ax=ax)
 
 
 def switching_map(sys, friction, umax, distances=None, *, num_samples=200,

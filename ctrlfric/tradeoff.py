@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .design import design_rest_to_rest
+from .plots import tradeoff_plot
 from .robust import RangeRobustness
 from .sweep import residual_energy_sweep
 
@@ -58,20 +59,8 @@ class RobustTradeoff:
         return "\n".join(lines)
 
     def plot(self, ax=None):
-        """t_f against worst-case residual energy; return the figure."""
-        import matplotlib.pyplot as plt
-
-        if ax is None:
-            _, ax = plt.subplots()
-        rng = [i for i, lab in enumerate(self.labels) if lab.startswith("range")]
-        ax.semilogy(self.tf[rng], self.worst_energy[rng], "o-", label="range-robust LP")
-        for i, lab in enumerate(self.labels):
-            if not lab.startswith("range"):
-                ax.semilogy(self.tf[i], self.worst_energy[i], "s", ms=8, label=lab)
-        ax.set_xlabel("final time t_f (s)")
-        ax.set_ylabel("worst residual energy over the range (J)")
-        ax.legend(fontsize="small")
-        return ax.figure
+        """t_f against worst residual energy (:func:`ctrlfric.plots.tradeoff_plot`)."""
+        return tradeoff_plot(self, ax=ax)
 
 
 def robust_tradeoff(sys, final_state, *, umax, friction=None, positive=False,

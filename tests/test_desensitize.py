@@ -214,4 +214,7 @@ def test_robust_tradeoff_figure():
     assert tr.tf[0] < tr.tf[2] < tr.tf[3]          # tighter box, longer manoeuvre
     assert tr.worst_energy[3] < tr.worst_energy[2] < tr.worst_energy[0]
     assert tr.energies.shape == (4, 4)
-    assert tr.plot() is not None and "range tol=0.01" in tr.table()
+    assert "range tol=0.01" in tr.table()
+    line = tr.plot().lines[0, 0][0]  # the range-robust designs: t_f against worst energy
+    np.testing.assert_array_equal(line.get_xdata(), tr.tf[2:])
+    np.testing.assert_array_equal(line.get_ydata(), tr.worst_energy[2:])

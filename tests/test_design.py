@@ -165,7 +165,7 @@ def test_result_response_and_plot(paper_designs):
     assert isinstance(resp, ct.TimeResponseData)
     t, y = resp
     assert y.shape == (2, res.num_samples + 1)
-    fig = res.plot()
-    assert isinstance(fig, matplotlib.figure.Figure)
+    cplt = res.plot()
+    assert isinstance(cplt, ct.ControlPlot) and isinstance(cplt.figure, matplotlib.figure.Figure)
     d = res.to_dict()
     assert len(d["u"]) == res.num_samples and d["tf"] == res.tf

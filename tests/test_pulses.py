@@ -137,7 +137,11 @@ def test_switching_map_regions_in_order(two_mass):
     assert all(len(s) == 3 for s, r in zip(m.switch_times, m.regions, strict=True)
                if r != "II")
     assert np.all(np.diff(m.tf) > 0)  # t_f grows with the displacement (Figure 10)
-    assert m.plot() is not None and "Region" not in m.table()
+    assert "Region" not in m.table()
+    lines = m.plot().lines[0, 0]  # t1, t2, ... (NaN where fewer), then t_f
+    assert len(lines) == max(len(s) for s in m.switch_times) + 1
+    np.testing.assert_array_equal(lines[-1].get_ydata(), m.tf)
+    np.testing.assert_array_equal(lines[0].get_ydata(), [s[0] for s in m.switch_times])
 
 
 def test_switching_map_with_executor(two_mass):
@@ -171,7 +175,15 @@ def test_compare_pulse_designs_figure16():
     # +20 % stiffness: the desensitized three-pulse input performs best
     assert E[2, 1] < E[1, 1] < E[0, 1]
     assert len(cmp.designs[1].pulses.pulses()) == 3 and len(cmp.designs[0].pulses.pulses()) == 2
-    assert cmp.plot() is not None and "rigid-body" in cmp.table()
+    assert "rigid-body" in cmp.table()
+    cplt = cmp.plot()
+    assert cplt.axes.shape == (3, 3)
+    for i in range(3):
+        u = cplt.lines[i, 0][0]  # the input, held from each breakpoint
+        np.testing.assert_array_equal(u.get_xdata(), cmp.inputs[i].breakpoints)
+        for j in range(2):
+            x1 = cplt.lines[i, 1 + j][0]
+            np.testing.assert_array_equal(x1.get_ydata(), cmp.responses[i][j].states[0])
 
 
 def test_switching_map_bad_distances(two_mass):

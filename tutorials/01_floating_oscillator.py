@@ -29,7 +29,7 @@ for N in (50, 100, 200, 400):
     print(N, cf.design_rest_to_rest(sys, [1, 1, 0, 0], umax=1, num_samples=N).tf)
 
 # %%
-fig = res.plot()
+cplt = res.plot()
 plt.show()
 
 # %% [markdown]

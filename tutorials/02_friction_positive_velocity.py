@@ -32,7 +32,7 @@ sim = cf.simulate_friction(sys, res.time, res.inputs_equivalent, friction)
 print("events:", sim.events)
 print("LP final state:        ", res.states[:, -1])
 print("stick-slip final state:", sim.final_state)
-fig = res.plot()
+cplt = res.plot()
 plt.show()
 
 # %% [markdown]

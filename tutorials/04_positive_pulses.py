@@ -16,7 +16,7 @@ sys, friction = ex.sys, ex.friction
 res = cf.design_rest_to_rest(sys, cf.rigid_translation(sys, 0.001), umax=ex.umax,
                              friction=friction, positive=True)
 print(res.pulses.table())     # two positive pulses of different widths (Figure 8)
-fig = res.plot()
+cplt = res.plot()
 plt.show()
 
 # %% [markdown]
@@ -30,7 +30,7 @@ plt.show()
 m = cf.switching_map(sys, friction, ex.umax, np.logspace(-4, -1, 10), num_samples=150,
                      progress=False)
 print(m.table())
-fig = m.plot()
+cplt = m.plot()
 plt.show()
 
 # %% [markdown]

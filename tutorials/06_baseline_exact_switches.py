@@ -17,7 +17,7 @@ print(f"t_p = {p.durations[0]:.5f} s, the rigid body stops at {p.tf:.5f} s")
 # %%
 cmp = cf.compare_pulse_designs(distance=0.001, stiffness_error=0.2)
 print(cmp.table())
-fig = cmp.plot()
+cplt = cmp.plot()
 plt.show()
 
 # %% [markdown]

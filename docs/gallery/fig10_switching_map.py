@@ -14,4 +14,4 @@ ex = cf.paper.two_mass_example()
 m = cf.switching_map(ex.sys, ex.friction, ex.umax, np.logspace(-4, -1, 20),
                      num_samples=200, progress=False)
 print(m.table())
-fig = m.plot()
+cplt = m.plot()

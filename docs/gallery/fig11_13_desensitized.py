@@ -26,5 +26,5 @@ for positive in (False, True):
 target = cf.rigid_translation(sys, 0.001)
 regular = cf.design_rest_to_rest(sys, target, umax=500, friction=ex.friction)
 desens = cf.design_rest_to_rest(sys, target, umax=500, friction=ex.friction, desensitize="k")
-fig = cf.residual_energy_plot([regular, desens], "k", np.linspace(0.8, 1.2, 17))
-fig.axes[0].set_title("Figure 12: residual energy, d = 0.001 m")
+cplt = cf.residual_energy_plot([regular, desens], "k", np.linspace(0.8, 1.2, 17))
+cplt.axes[0, 0].set_title("Figure 12: residual energy, d = 0.001 m")

@@ -10,4 +10,4 @@ import ctrlfric as cf
 
 cmp = cf.compare_pulse_designs(distance=0.001, stiffness_error=0.2)
 print(cmp.table())
-fig = cmp.plot()
+cplt = cmp.plot()

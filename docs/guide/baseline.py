@@ -21,4 +21,4 @@ print(f"pulse width {p.durations[0]:.6f} s, the body stops at {p.tf:.6f} s")
 # %%
 cmp = cf.compare_pulse_designs(distance=0.001)
 print(cmp.table())
-fig = cmp.plot()
+cplt = cmp.plot()

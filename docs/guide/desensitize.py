@@ -33,7 +33,7 @@ target = cf.rigid_translation(ex.sys, 0.001)
 regular = cf.design_rest_to_rest(ex.sys, target, umax=500, friction=ex.friction)
 desens = cf.design_rest_to_rest(ex.sys, target, umax=500, friction=ex.friction,
                                 desensitize="k")
-fig = cf.residual_energy_plot([regular, desens], "k", np.linspace(0.8, 1.2, 9))
+cplt = cf.residual_energy_plot([regular, desens], "k", np.linspace(0.8, 1.2, 9))
 
 # %% [markdown]
 # ## Robust over a range
@@ -47,7 +47,7 @@ fig = cf.residual_energy_plot([regular, desens], "k", np.linspace(0.8, 1.2, 9))
 tr = cf.robust_tradeoff(ex.sys, cf.rigid_translation(ex.sys, 0.1), umax=500,
                         friction=ex.friction, tolerances=(0.05, 0.02, 0.01))
 print(tr.table())
-fig = tr.plot()
+cplt = tr.plot()
 
 # %% [markdown]
 # The box is on each state (positions within `tol * L`, velocities within

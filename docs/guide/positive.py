@@ -25,4 +25,4 @@ for d in (0.001, 0.01, 0.1):
 res = cf.design_rest_to_rest(sys, cf.rigid_translation(sys, 0.001), umax=ex.umax,
                              friction=ex.friction, positive=True)
 print(res.pulses.table())
-fig = res.plot()
+cplt = res.plot()

@@ -39,4 +39,4 @@ r = cf.design_rest_to_rest(ex.sys, cf.rigid_translation(ex.sys, 0.001), umax=500
 ref = r.refine()
 print(ref.method, ref.tf, ref.switch_times)
 print(f"residual energy: sampled {r.residual_energy:.2e} J, refined {ref.residual_energy:.2e} J")
-fig = ref.plot()
+cplt = ref.plot()

@@ -20,7 +20,7 @@ with ThreadPoolExecutor(2) as pool:
                          num_samples=150, executor=pool, progress=False)
 print(m.table())
 print(f"{m.design_seconds.sum():.2f} s of design time for {len(m.tf)} manoeuvres")
-fig = m.plot()
+cplt = m.plot()
 
 # %% [markdown]
 # {func}`ctrlfric.residual_energy_sweep` is the parameter study of Figure 12.
