@@ -50,7 +50,10 @@ class MassSpringChain:
     dampers : float or array_like, optional
         Damping coefficients in N s/m, one per link or a scalar; default 0.
     actuated : int, optional
-        Zero-based index of the mass that the input (and friction) act on.
+        Zero-based index of the mass that the input (and friction) act on
+        (the states are labelled from 1, as in the paper: ``actuated=0`` pushes
+        the mass whose states are ``x1`` and ``v1``; the CLI's ``--actuated``
+        uses the same zero-based index).
 
     Attributes
     ----------
@@ -214,7 +217,9 @@ def mass_spring_chain(masses, springs, dampers=0.0, actuated=0, name=None):
         Damping coefficients, one per link or a scalar; default 0.
     actuated : int, optional
         Zero-based index of the mass pushed by the input (and subject to
-        friction); default 0, the paper's choice.
+        friction); default 0, the paper's choice.  States are labelled from 1
+        (``actuated=1`` pushes the mass with states ``x2``, ``v2``); the CLI's
+        ``--actuated`` takes the same zero-based index.
     name : str, optional
         System name passed to :func:`control.ss`.
 

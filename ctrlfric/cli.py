@@ -21,12 +21,18 @@ def _chain_args(p):
                    help="spring constants in N/m: one for every link, or one per link")
     p.add_argument("--dampers", type=float, nargs="+", default=[0.0], metavar="C",
                    help="damping in N s/m (default 0)")
-    p.add_argument("--actuated", type=int, default=1,
-                   help="mass pushed by the input and subject to friction, 1-based (default 1)")
+    p.add_argument("--actuated", type=int, default=0, metavar="I",
+                   help="index of the mass the input pushes (friction acts on it), counted "
+                        "from 0 as in cf.mass_spring_chain(actuated=I): 0 is the first "
+                        "mass, whose states are x1 and v1")
 
 
 #: negative numbers in any notation (``-1``, ``-.5``, ``-1e-3``) are values, not options
 _NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
+
+#: the sample count: num_samples in Python, --samples here
+SAMPLES_HELP = ("number of LP samples N per design (num_samples in Python; default "
+                "config 'design.num_samples', 400)")
 
 #: exit codes
 EXIT_BAD_INPUT, EXIT_NOT_VERIFIED, EXIT_INFEASIBLE, EXIT_SOLVER = 2, 3, 4, 5
@@ -56,7 +62,7 @@ def _parser():
     d.add_argument("--umin", type=float, default=None, help="smallest input (default -umax)")
     d.add_argument("--distance", type=float, required=True,
                    help="every mass moves by this distance in m, rest to rest")
-    d.add_argument("--samples", type=int, default=400, help="number of LP samples N")
+    d.add_argument("--samples", type=int, default=None, metavar="N", help=SAMPLES_HELP)
     d.add_argument("--positive", action="store_true",
                    help="positive-pulse design, 0 <= u <= umax (Eq. 16)")
     d.add_argument("--desensitize", default=None, metavar="P",
@@ -85,11 +91,11 @@ def _parser():
     mp.add_argument("--dmin", type=float, default=1e-4, help="smallest displacement (m)")
     mp.add_argument("--dmax", type=float, default=0.1, help="largest displacement (m)")
     mp.add_argument("--points", type=int, default=24)
-    mp.add_argument("--samples", type=int, default=200)
+    mp.add_argument("--samples", type=int, default=None, metavar="N", help=SAMPLES_HELP)
     mp.add_argument("--out", default=None, help="PNG file for the plot")
     p = sub.add_parser("paper", help="reproduce the designs of the paper's Figures 3-9")
     p.add_argument("--out", default=None, help="folder for the PNG figures")
-    p.add_argument("--samples", type=int, default=400)
+    p.add_argument("--samples", type=int, default=None, metavar="N", help=SAMPLES_HELP)
     return _numbers_as_values(parser)
 
 
@@ -101,13 +107,14 @@ def _chain(args):
     springs = args.springs or []
     if n > 1 and not springs:
         raise CtrlfricError("--springs is required for more than one mass")
-    if not 1 <= args.actuated <= n:
-        raise CtrlfricError(f"--actuated must be between 1 and {n}")
+    if not 0 <= args.actuated < n:
+        raise CtrlfricError(f"--actuated must be a mass index from 0 to {n - 1} (counted "
+                            "from 0: 0 is the first mass)")
     if n == 1:  # a single body has no links
         return MassSpringChain(args.masses, [], [], actuated=0)
     scalar = lambda values: values[0] if len(values) == 1 else values  # noqa: E731
     return MassSpringChain(args.masses, scalar(springs), scalar(args.dampers),
-                           actuated=args.actuated - 1)
+                           actuated=args.actuated)
 
 
 def _design(args, out):

@@ -78,7 +78,7 @@ class PulseComparison:
         return pulse_comparison_plot(self, ax=ax)
 
 def compare_pulse_designs(example=None, distance=0.001, stiffness_error=0.2, *,
-                          num_samples=400, refined=False):
+                          num_samples=None, refined=False):
     """Rigid-body pulse vs LP positive pulses vs desensitized pulses (Figure 16).
 
     Parameters
@@ -89,8 +89,9 @@ def compare_pulse_designs(example=None, distance=0.001, stiffness_error=0.2, *,
         Move of every mass (m); the paper uses 0.001.
     stiffness_error : float
         Relative error of every spring in the second plant (+20 % in the paper).
-    num_samples : int
-        LP samples of the two designs.
+    num_samples : int, optional
+        LP samples of the two designs; default
+        ``config.defaults['design.num_samples']`` (400).
     refined : bool
         Use the exactly refined pulse widths (:func:`ctrlfric.refine`) for the
         LP designs instead of the sampled equivalent inputs.

@@ -241,7 +241,7 @@ class DesignResult:
             "success": self.success,
             "tf": self.tf,
             "dt": self.dt,
-            "samples": self.num_samples,
+            "num_samples": self.num_samples,
             "u": self.inputs.tolist(),
             "u_equivalent": self.inputs_equivalent.tolist(),
             "stuck": [bool(s) for s in self.stuck],

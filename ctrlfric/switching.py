@@ -4,11 +4,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .config import get
 from .design import design_rest_to_rest, rigid_translation
 from .exceptions import CtrlfricError
 from .parallel import map_sweep
 from .plots import switching_map_plot
 from .pulses import COMPENSATION
+from .validation import sample_count
 
 __all__ = ["switching_map", "SwitchingMap", "classify_region"]
 
@@ -101,7 +103,7 @@ class SwitchingMap:
         return switching_map_plot(self, ax=ax)
 
 
-def switching_map(sys, friction, umax, distances=None, *, num_samples=200,
+def switching_map(sys, friction, umax, distances=None, *, num_samples=None,
                   desensitize=None, executor=None, progress=True):
     """Positive-pulse designs over a range of displacements (Figure 10).
 
@@ -112,8 +114,8 @@ def switching_map(sys, friction, umax, distances=None, *, num_samples=200,
     umax : float
     distances : array_like, optional
         Displacements; default 24 values from 1e-4 to 0.1 m (log spaced).
-    num_samples : int
-        LP samples per design.
+    num_samples : int, optional
+        LP samples per design: ``N``; default ``config.defaults['design.num_samples']`` (400).
     desensitize : str, optional
         As in :func:`ctrlfric.design_rest_to_rest`.
     executor : concurrent.futures.Executor, optional
@@ -138,6 +140,7 @@ def switching_map(sys, friction, umax, distances=None, *, num_samples=200,
     d = np.logspace(-4, -1, 24) if distances is None else np.asarray(distances, float).ravel()
     if d.size == 0 or np.any(~np.isfinite(d)) or np.any(d <= 0):
         raise CtrlfricError("distances must be positive finite displacements")
+    num_samples = sample_count(get("design.num_samples", num_samples))
     rows = map_sweep(_point, [(sys, friction, umax, float(x), num_samples, desensitize)
                               for x in d], executor=executor, progress=progress,
                      label="switching map")

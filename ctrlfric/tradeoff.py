@@ -10,10 +10,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .config import get
 from .design import design_rest_to_rest
 from .plots import tradeoff_plot
 from .robust import RangeRobustness
 from .sweep import residual_energy_sweep
+from .validation import sample_count
 
 __all__ = ["RobustTradeoff", "robust_tradeoff"]
 
@@ -65,7 +67,7 @@ class RobustTradeoff:
 
 def robust_tradeoff(sys, final_state, *, umax, friction=None, positive=False,
                     parameter="k", factors=(0.8, 0.9, 1.1, 1.2),
-                    tolerances=(0.05, 0.02, 0.01, 0.005), num_samples=200):
+                    tolerances=(0.05, 0.02, 0.01, 0.005), num_samples=None):
     """Compare range-robust designs of several tolerances with the sensitivity design.
 
     Parameters
@@ -74,7 +76,8 @@ def robust_tradeoff(sys, final_state, *, umax, friction=None, positive=False,
         A spring-mass chain.
     final_state : array_like
     umax, friction, positive, num_samples
-        As in :func:`ctrlfric.design_rest_to_rest`.
+        As in :func:`ctrlfric.design_rest_to_rest` (``num_samples`` default
+        ``config.defaults['design.num_samples']``, 400).
     parameter : str
         Uncertain chain parameter.
     factors : sequence of float
@@ -97,6 +100,7 @@ def robust_tradeoff(sys, final_state, *, umax, friction=None, positive=False,
     >>> tr.labels
     ['regular', 'sensitivity (k)', 'range tol=0.05']
     """
+    num_samples = sample_count(get("design.num_samples", num_samples))
     kw = dict(umax=umax, friction=friction, positive=positive, num_samples=num_samples)
     designs = [design_rest_to_rest(sys, final_state, **kw),
                design_rest_to_rest(sys, final_state, desensitize=parameter, **kw)]

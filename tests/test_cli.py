@@ -4,6 +4,7 @@ import sys
 
 import pytest
 
+import ctrlfric as cf
 from ctrlfric.cli import main
 
 PAPER = ["design", "--masses", "80", "100", "--springs", "111111.1111", "--static", "137",
@@ -20,10 +21,10 @@ def test_design_json_fields(capsys):
     code, out, _ = run(PAPER + ["--distance", "0.1", "--samples", "200", "--json"], capsys)
     assert code == 0
     data = json.loads(out)
-    for key in ("tf", "dt", "samples", "u", "u_equivalent", "lp_solves", "design_seconds",
+    for key in ("tf", "dt", "num_samples", "u", "u_equivalent", "lp_solves", "design_seconds",
                 "final_state_error", "residual_energy", "switch_times", "pulses"):
         assert key in data
-    assert data["samples"] == 200 and len(data["u"]) == 200 and len(data["u_equivalent"]) == 200
+    assert data["num_samples"] == 200 and len(data["u"]) == 200 and len(data["u_equivalent"]) == 200
     assert data["dt"] * 200 == pytest.approx(data["tf"])
     assert len(data["switch_times"]) == 3
 
@@ -105,3 +106,14 @@ def test_single_mass_design(capsys):
                        capsys)
     data = json.loads(out)
     assert code == 0 and data["residual_energy"] < 1e-6
+
+
+def test_actuated_is_the_same_zero_based_index_as_the_api(capsys):
+    args = ["design", "--masses", "1", "2", "--springs", "5", "--umax", "1", "--distance",
+            "1", "--samples", "80", "--no-refine", "--json"]
+    code, out, _ = run(args + ["--actuated", "1"], capsys)
+    assert code == 0
+    sys_ = cf.mass_spring_chain([1, 2], 5, actuated=1)
+    res = cf.design_rest_to_rest(sys_, [1, 1, 0, 0], umax=1, num_samples=80)
+    assert json.loads(out)["tf"] == pytest.approx(res.tf, rel=1e-9)
+    assert run(args + ["--actuated", "2"], capsys)[0] == 2  # two masses: indices 0 and 1
