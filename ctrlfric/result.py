@@ -103,6 +103,8 @@ class DesignResult:
         The manoeuvre's (see :class:`~ctrlfric.Manoeuvre`).
     sensitivity : SensitivityModel or None
         The augmentation of a desensitized design.
+    sensitivity_states : ndarray or None
+        :attr:`augmented_states` of a desensitized design.
     robust : RangeRobustness or None
         The range of a range-robust design.
 

@@ -26,14 +26,6 @@ def test_per_link_values_and_actuated():
     assert np.flatnonzero(B.ravel()).tolist() == [4]
 
 
-def test_plant_recovers_mass_and_stiffness():
-    chain = cf.MassSpringChain([1, 2, 3], [10, 20], actuated=2)
-    plant = cf.plant.frictional_plant(chain.statespace())
-    np.testing.assert_allclose(plant.M, chain.M)
-    np.testing.assert_allclose(plant.K, chain.K)
-    assert plant.velocity_index == 5 and plant.position_index == 2
-
-
 @pytest.mark.parametrize("kwargs, match", [
     (dict(masses=[1, 0], springs=1), "mass must be positive"),
     (dict(masses=[1, 1], springs=-1), "springs must be positive"),

@@ -10,6 +10,7 @@ import pytest
 DOCS = pathlib.Path(__file__).parents[1] / "docs"
 
 
+@pytest.mark.slow
 def test_docs_build_without_warnings(tmp_path):
     pytest.importorskip("sphinx")
     pytest.importorskip("myst_nb")

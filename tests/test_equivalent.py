@@ -1,0 +1,46 @@
+"""The equivalent input of Eq. (15) and the stuck-interval masks (ctrlfric.equivalent)."""
+
+import numpy as np
+import pytest
+
+import ctrlfric as cf
+
+FS, FC = 137.0, 111.0
+
+
+def test_each_branch_of_eq15():
+    u = np.array([500.0, 200.0, 300.0, 150.0, -400.0])
+    stuck = np.array([False, True, True, True, False])
+    out = cf.equivalent_control(u, stuck, FS, FC)
+    # sliding: kept; stuck: Coulomb removed, and switched off inside the stiction band
+    expected = [500.0, 0.0, 300.0 - FC, 0.0, -400.0]  # 200 - 111 = 89 < 137; 189 > 137
+    np.testing.assert_array_equal(out, expected)
+    np.testing.assert_array_equal(u, [500.0, 200.0, 300.0, 150.0, -400.0])  # not modified
+
+
+def test_switch_off_only_with_a_holding_margin():
+    u = np.array([200.0, 200.0])
+    stuck = np.array([True, True])
+    # spring force at the samples: far inside the band, then close to f_s at one end
+    spring = np.array([10.0, 20.0, FS * (1 - 1e-4)])
+    out = cf.equivalent_control(u, stuck, FS, FC, spring_force=spring, hold_margin=1e-3)
+    np.testing.assert_allclose(out, [0.0, 200.0 - FC])
+    looser = cf.equivalent_control(u, stuck, FS, FC, spring_force=spring, hold_margin=1e-5)
+    np.testing.assert_allclose(looser, [0.0, 0.0])
+
+
+def test_arrival_inputs_in_the_band_are_switched_off():
+    u = np.array([120.0, 400.0])
+    arriving = np.array([True, True])
+    out = cf.equivalent_control(u, np.array([False, False]), FS, FC, arriving=arriving)
+    np.testing.assert_array_equal(out, [0.0, 400.0])  # |120 - 111| < 137; |400 - 111| > 137
+
+
+@pytest.mark.parametrize("velocity, stuck, arriving", [
+    ([0.0, 1.0, 1.0], [False, False], [False, False]),
+    ([0.0, 1.0, 0.0, 0.0, 1.0], [False, False, True, False], [False, True, False, False]),
+    ([1e-6, 1e-6 + 5e-10, 1.0], [True, False], [False, False]),
+])
+def test_stuck_intervals(velocity, stuck, arriving):
+    s, a = cf.stuck_intervals(np.array(velocity), 1e-6, 1e-9)
+    assert s.tolist() == stuck and a.tolist() == arriving
