@@ -5,11 +5,20 @@ Run ``ctrlfric --help`` (or ``python -m ctrlfric --help``).
 
 import argparse
 import json
+import os
 import re
 import sys
 import warnings
 
 import numpy as np
+
+from .baseline import rigid_body_pulse
+from .chain import MassSpringChain
+from .design import design_rest_to_rest, rigid_translation
+from .exceptions import CtrlfricError, InfeasibleError, SolverError
+from .friction import Friction
+from .paper import FIGURE_DESIGNS, two_mass_example
+from .switching import switching_map
 
 __all__ = ["main"]
 
@@ -100,9 +109,6 @@ def _parser():
 
 
 def _chain(args):
-    from .chain import MassSpringChain
-    from .exceptions import CtrlfricError
-
     n = len(args.masses)
     springs = args.springs or []
     if n > 1 and not springs:
@@ -118,10 +124,6 @@ def _chain(args):
 
 
 def _design(args, out):
-    from .design import design_rest_to_rest, rigid_translation
-    from .exceptions import CtrlfricError
-    from .friction import Friction
-
     chain = _chain(args)
     friction = Friction(args.static, args.coulomb)
     sys_ = chain.statespace()
@@ -161,8 +163,6 @@ def _design(args, out):
 
 
 def _baseline(args, out):
-    from .baseline import rigid_body_pulse
-
     p = rigid_body_pulse(args.distance, sum(args.masses), args.coulomb, args.force)
     if args.json:
         out.write(json.dumps({"pulse_width": float(p.durations[0]), "stop_time": p.tf,
@@ -175,9 +175,6 @@ def _baseline(args, out):
 
 
 def _map(args, out):
-    from .friction import Friction
-    from .switching import switching_map
-
     chain = _chain(args)
     distances = np.logspace(np.log10(args.dmin), np.log10(args.dmax), args.points)
     m = switching_map(chain.statespace(), Friction(args.static, args.coulomb), args.umax,
@@ -193,14 +190,9 @@ def _map(args, out):
 
 
 def _paper(args, out):
-    from .design import design_rest_to_rest, rigid_translation
-    from .paper import FIGURE_DESIGNS, two_mass_example
-
     ex = two_mass_example()
     sys_ = ex.sys
     if args.out:
-        import os
-
         import matplotlib
 
         matplotlib.use("Agg")
@@ -241,7 +233,6 @@ def main(argv=None, out=None):
     >>> round(json.loads(buf.getvalue())['tf'], 1)
     4.2
     """
-    from .exceptions import CtrlfricError, InfeasibleError, SolverError
 
     out = out or sys.stdout
     args = _parser().parse_args(argv)
