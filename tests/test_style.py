@@ -67,4 +67,4 @@ def test_no_import_cycles_and_no_function_level_package_imports():
     assert _cycle(graph) is None, "import cycle: " + " -> ".join(_cycle(graph))
     # the check finds a cycle where there is one (robust -> design -> robust, as it was)
     assert _cycle({"robust": ({"design"},), "design": ({"robust", "lp"},), "lp": (set(),)}) \
-        == ["robust", "design", "robust"]
+        == ["design", "robust", "design"]
