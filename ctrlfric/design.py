@@ -25,20 +25,10 @@ from .lpsolvers import SOLVERS
 from .manoeuvre import Manoeuvre, rigid_translation
 from .result import DesignResult
 from .search import minimum_time
-from .validation import finite_scalar, parameter_names, sample_count
+from .validation import finite_scalar, keyword_alias, parameter_names, sample_count
 from .verify import verify_input
 
 __all__ = ["design_rest_to_rest", "rigid_translation"]
-
-
-def _alias(value, alias, name, alias_name, default=None):
-    """One keyword under two names (python-control's ``x0`` / ``initial_state``)."""
-    if alias is None:
-        return value
-    if value is not None and not (default is not None and np.isscalar(value)
-                                  and value == default):
-        raise TypeError(f"give {name} or its alias {alias_name}, not both")
-    return alias
 
 
 @dataclass(frozen=True)
@@ -265,8 +255,8 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     >>> round(res.tf, 2), len(res.switch_times)
     (4.22, 3)
     """
-    final_state = _alias(final_state, xf, "final_state", "xf")
-    initial_state = _alias(initial_state, x0, "initial_state", "x0", default=0)
+    final_state = keyword_alias(final_state, xf, "final_state", "xf")
+    initial_state = keyword_alias(initial_state, x0, "initial_state", "x0", default=0)
     started = _time.perf_counter()
     manoeuvre = Manoeuvre(sys, final_state, initial_state, umax=umax, umin=umin,
                           friction=friction, positive=positive)

@@ -10,6 +10,7 @@ import json
 import numpy as np
 
 from .exceptions import CtrlfricError
+from .manoeuvre import input_span
 from .plots import pulse_sequence_plot
 from .validation import finite_array
 
@@ -186,7 +187,7 @@ class PulseSequence:
         u = finite_array(values, "values", ndim=1)
         if u.size != t.size - 1:
             raise CtrlfricError("values must have one entry per interval of time")
-        tol = rtol * max(abs(umin), abs(umax))
+        tol = rtol * input_span(umin, umax)
         cls_ = []
         for v in u:
             if abs(v) <= tol:

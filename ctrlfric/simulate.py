@@ -29,7 +29,7 @@ from scipy.optimize import brentq
 from .exceptions import CtrlfricError
 from .friction import Friction
 from .plant import frictional_plant
-from .validation import finite_array, state_vector
+from .validation import finite_array, keyword_alias, state_vector
 
 __all__ = ["simulate_friction", "FrictionResponseData", "STUCK", "SLIDING_POSITIVE",
            "SLIDING_NEGATIVE"]
@@ -322,8 +322,7 @@ def simulate_friction(sys, time, inputs, friction=None, initial_state=0, *, x0=N
     >>> round(float(resp.final_state[0]), 6)  # 0.5 + 0.5 m
     1.0
     """
-    if x0 is not None:
-        initial_state = x0
+    initial_state = keyword_alias(initial_state, x0, "initial_state", "x0", default=0)
     plant = frictional_plant(sys)
     friction = friction if friction is not None else Friction.none()
     if not isinstance(friction, Friction):

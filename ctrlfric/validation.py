@@ -84,3 +84,17 @@ def parameter_names(value, name="desensitize"):
         raise CtrlfricError(f"{name} is empty; give a parameter name such as 'k' "
                             "(every spring), 'k1', 'm2' or 'c1', or None")
     return names
+
+
+def keyword_alias(value, alias, name, alias_name, default=None):
+    """One keyword under two names (python-control's ``x0`` / ``initial_state``).
+
+    Returns ``alias`` when it is given, else ``value``; both given (``value``
+    not None and not its ``default``) is a ``TypeError``, as in python-control.
+    """
+    if alias is None:
+        return value
+    if value is not None and not (default is not None and np.isscalar(value)
+                                  and value == default):
+        raise TypeError(f"give {name} or its alias {alias_name}, not both")
+    return alias

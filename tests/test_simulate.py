@@ -107,3 +107,13 @@ def test_touching_stick_between_substeps_is_found():
     np.testing.assert_allclose(exact.final_state, ivp.final_state, rtol=0, atol=1e-9)
     # the body does not reach its target: the stick costs 4e-5 m of a 5.2 mm move
     assert abs(exact.final_state[0] - 5.213512991973134e-3) > 1e-5
+
+
+def test_initial_state_under_both_names_is_a_type_error():
+    sys = cf.mass_spring_chain([1.0], [])
+    t = np.array([0.0, 1.0])
+    a = cf.simulate_friction(sys, t, [1.0], x0=[0.0, 1.0])
+    b = cf.simulate_friction(sys, t, [1.0], initial_state=[0.0, 1.0])
+    np.testing.assert_array_equal(a.final_state, b.final_state)
+    with pytest.raises(TypeError, match="not both"):
+        cf.simulate_friction(sys, t, [1.0], None, [0.0, 1.0], x0=[0.0, 2.0])
