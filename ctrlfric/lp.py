@@ -420,11 +420,12 @@ class RestToRestLP:
         return LinearProgram(c=c, A_eq=A_eq, b_eq=b_eq, A_ub=A_ub, b_ub=b_ub, lb=lb, ub=ub,
                              final_rows=used)
 
-    def solve(self, tf, N, exact=False, derivative=False, solver=None):
+    def solve(self, tf, N, exact=False, derivative=False, solver=None, time_limit=None):
         """Solve the LP at ``tf``; return a :class:`SampledSolution`.
 
         ``derivative=True`` (reach form) also fills ``dphi_dtf``; ``solver``
-        overrides the LP's backend for this solve.
+        overrides the LP's backend for this solve; ``time_limit`` (s) stops
+        HiGHS (a :class:`SolverError`).
 
         Raises
         ------
@@ -437,14 +438,15 @@ class RestToRestLP:
         lp = self.build(tf, N, exact=exact)
         solver = self.solver if solver is None else solver
         out = solve_lp(lp, solver, self.exact_tol if exact else self.tol, polish=exact,
-                       cache=self._solvers)
+                       cache=self._solvers, time_limit=time_limit)
         if out.status == "infeasible":
             what = "reach the final state" if exact else "keep the frictional velocity positive"
             raise InfeasibleError(f"the sampled LP cannot {what} at t_f = {tf:.6g} s "
                                   f"with N = {N} ({out.message})")
         if out.status != "optimal":
+            advice = "try solver='highs' or" if solver != "highs" else "try"
             raise SolverError(f"the LP solver {solver!r} failed at t_f = {tf:.6g} s, "
-                              f"N = {N}: {out.message}; try solver='highs' or more samples")
+                              f"N = {N}: {out.message}; {advice} a different num_samples")
         nv = self.tracked.size
         nz = nv * N
         alpha, sigma = out.x[nz + N], out.x[nz + N + 1]

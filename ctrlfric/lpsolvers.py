@@ -144,7 +144,7 @@ def _solve_clarabel(lp, tol, polish=True, cache=None):
 HIGHS_MIN_TOL = 1e-10
 
 
-def _solve_highs(lp, tol, polish=True):
+def _solve_highs(lp, tol, polish=True, time_limit=None):
     from scipy.optimize import linprog
 
     tol = max(tol, HIGHS_MIN_TOL)  # a vertex solution is exact to rounding anyway
@@ -153,7 +153,8 @@ def _solve_highs(lp, tol, polish=True):
                   A_eq=lp.A_eq, b_eq=lp.b_eq, bounds=np.column_stack([lp.lb, lp.ub]),
                   method="highs-ds",
                   options={"primal_feasibility_tolerance": tol,
-                           "dual_feasibility_tolerance": tol})
+                           "dual_feasibility_tolerance": tol,
+                           **({} if time_limit is None else {"time_limit": time_limit})})
     if res.status == 0:
         m_ub = res.ineqlin.marginals if lp.A_ub.shape[0] else np.zeros(0)
         return LPOutcome("optimal", res.x, float(res.fun), res.message, int(res.nit),
@@ -163,7 +164,7 @@ def _solve_highs(lp, tol, polish=True):
     return LPOutcome("failed", None, np.nan, res.message, int(res.nit))
 
 
-def solve_lp(lp, solver="clarabel", tol=1e-9, polish=True, cache=None):
+def solve_lp(lp, solver="clarabel", tol=1e-9, polish=True, cache=None, time_limit=None):
     """Solve ``lp`` with the named backend.
 
     Parameters
@@ -180,6 +181,9 @@ def solve_lp(lp, solver="clarabel", tol=1e-9, polish=True, cache=None):
     cache : SolverCache, optional
         Clarabel: reuse the solver of an earlier LP with the same sparsity
         pattern.  HiGHS ignores it.
+    time_limit : float, optional
+        HiGHS: stop after this many seconds (the outcome is ``'failed'``).
+        Clarabel is bounded by its 100 iterations instead.
 
     Returns
     -------
@@ -195,7 +199,7 @@ def solve_lp(lp, solver="clarabel", tol=1e-9, polish=True, cache=None):
     try:
         if solver == "clarabel":
             return _solve_clarabel(lp, tol, polish, cache)
-        return _solve_highs(lp, tol, polish)
+        return _solve_highs(lp, tol, polish, time_limit)
     except (ValueError, RuntimeError, ArithmeticError, np.linalg.LinAlgError) as err:
         # a solver's own exception (bad data, internal failure) becomes the package's
         return LPOutcome("failed", None, np.nan, f"{type(err).__name__}: {err}", 0)

@@ -105,15 +105,20 @@ class _Counter:
                               "solver='highs' or a different num_samples")
         self.count += 1
 
+    def _left(self):
+        """Seconds left before the deadline (HiGHS's time limit), or None."""
+        return None if self.deadline is None else max(1.0, self.deadline - time.perf_counter())
+
     def __call__(self, tf, N):
         self._spend()
         try:
-            sol = self.lp.solve(tf, N, derivative=True)
+            sol = self.lp.solve(tf, N, derivative=True, time_limit=self._left())
         except SolverError:  # the interior-point method stalled: dual simplex instead
             if self.lp.solver == "highs":
                 raise
             self._spend()
-            sol = self.lp.solve(tf, N, derivative=True, solver="highs")
+            sol = self.lp.solve(tf, N, derivative=True, solver="highs",
+                                time_limit=self._left())
         self.history.append((N, tf, sol.phi))
         root = np.sqrt(abs(sol.phi))
         g = np.sign(sol.phi) * root - 1.0
@@ -130,14 +135,15 @@ class _Counter:
         """
         self._spend()
         try:
-            sol = self.lp.solve(tf, N, exact=True)
+            sol = self.lp.solve(tf, N, exact=True, time_limit=self._left())
         except SolverError as err:
             if self.lp.solver == "highs" or self.count >= self.budget:
                 self.history.append((N, tf, None))
                 return err
             self._spend()
             try:
-                sol = self.lp.solve(tf, N, exact=True, solver="highs")
+                sol = self.lp.solve(tf, N, exact=True, solver="highs",
+                                    time_limit=self._left())
             except (InfeasibleError, SolverError) as err2:
                 self.history.append((N, tf, None))
                 return err2

@@ -86,3 +86,13 @@ def test_kept_solver_gives_the_fresh_solution():
     fresh = solve_lp(second, "clarabel", 1e-10, polish=False)
     assert kept.objective == pytest.approx(fresh.objective, abs=1e-9)
     np.testing.assert_allclose(kept.x, fresh.x, atol=1e-6)
+
+
+def test_highs_time_limit_is_a_solver_error():
+    ex = cf.paper.two_mass_example()
+    m = cf.Manoeuvre(ex.sys, cf.rigid_translation(ex.sys, 0.1), umax=500, friction=ex.friction)
+    lp = RestToRestLP.for_manoeuvre(m, velocity_epsilon=1e-6, breakaway_margin=1e-6,
+                                    solver="highs")
+    with pytest.raises(cf.SolverError, match="Time limit"):
+        lp.solve(0.5, 400, exact=True, time_limit=1e-7)
+    assert lp.solve(0.5, 400, exact=True, time_limit=60).inputs.size == 400
