@@ -9,7 +9,8 @@ from . import config, paper, plant, plots
 from .baseline import rigid_body_pulse
 from .chain import MassSpringChain, mass_spring_chain
 from .compare import PulseComparison, compare_pulse_designs
-from .design import design_rest_to_rest, rigid_translation
+from .constraints import SlewRate, StateBound, deflection_limit, velocity_limit
+from .design import design_fixed_time, design_rest_to_rest, rigid_translation
 from .energy import residual_energy
 from .equivalent import equivalent_control, stuck_intervals
 from .exceptions import (
@@ -39,6 +40,7 @@ __version__ = "0.1.0"
 __all__ = [
     "MassSpringChain", "mass_spring_chain", "Friction",
     "design_rest_to_rest", "rigid_translation", "DesignResult", "Manoeuvre",
+    "design_fixed_time", "StateBound", "SlewRate", "deflection_limit", "velocity_limit",
     "equivalent_control", "stuck_intervals",
     "simulate_friction", "FrictionResponseData", "residual_energy",
     "PulseSequence", "rigid_body_pulse", "refine", "RefinedDesign",

@@ -49,6 +49,7 @@ _BUILTIN = {
     "verify.backward_rtol": 1e-9,  # stick-slip backward travel / L
     "verify.refined_backward_rtol": 1e-6,  # the same for refined (exact-switch) inputs
     "verify.bounds_rtol": 1e-9,  # input excursion beyond the bounds / max|u|
+    "verify.constraint_rtol": 1e-6,  # excursion beyond a StateBound / its scale max|c_i D_i|
     "verify.velocity_rtol": 1e-8,  # negative velocity between samples / (L / t_f)
 }
 

@@ -17,18 +17,20 @@ import numpy as np
 
 from .augmentation import augmentation_for
 from .config import get
+from .constraints import SlewRate, StateBound, split_constraints
+from .convex import OBJECTIVES, convex_minimum_time, solve_convex
 from .equivalent import equivalent_control, stuck_intervals
 from .exceptions import CtrlfricError, InfeasibleError, SamplingWarning, SolverError
-from .intersample import fastest_period, find_cuts
+from .intersample import fastest_period, find_bound_cuts, find_cuts
 from .lp import RestToRestLP
 from .lpsolvers import SOLVERS
 from .manoeuvre import Manoeuvre, rigid_translation
 from .result import DesignResult
-from .search import minimum_time
+from .search import MinimumTimeSearch, minimum_time
 from .validation import finite_scalar, keyword_alias, parameter_names, sample_count
 from .verify import verify_input
 
-__all__ = ["design_rest_to_rest", "rigid_translation"]
+__all__ = ["design_rest_to_rest", "design_fixed_time", "rigid_translation"]
 
 
 @dataclass(frozen=True)
@@ -79,29 +81,29 @@ MAX_CUT_ROUNDS = 8
 TF_MAX_FACTOR = 100.0
 
 
-def _search_with_cuts(lp, N, T, stuck_tolerance, rtol, coarse_samples, budget, tf_max,
-                      deadline):
-    """Minimum-time search, then cuts and searches again until no cut is violated.
+def _with_cuts(lp, N, stuck_tolerance, first, again, budget):
+    """Search (``first()``), then cut and search again (``again(search, budget left)``)
+    until no cut is violated.
 
-    Returns the last :class:`~ctrlfric.search.MinimumTimeSearch`, the LPs
-    solved in all and the number of cut rounds.
+    Cuts are intersample velocity, breakaway and state-bound rows
+    (:mod:`ctrlfric.intersample`).  Returns the last
+    :class:`~ctrlfric.search.MinimumTimeSearch`, the solves in all and the
+    number of cut rounds.
     """
-    search = minimum_time(lp, N, T, rtol=rtol, coarse_samples=coarse_samples,
-                          max_lp_solves=budget, tf_max=tf_max, deadline=deadline)
+    search = first()
     solves, rounds = search.lp_solves, 0
     while rounds < MAX_CUT_ROUNDS:
         velocity, breakaway = find_cuts(lp, search.solution, stuck_tolerance)
-        if not (velocity or breakaway):
+        bounds = find_bound_cuts(lp, search.solution)
+        if not (velocity or breakaway or bounds):
             break
         rounds += 1
-        lp.add_cuts(N, search.tf / N, velocity, breakaway)
+        lp.add_cuts(N, search.tf / N, velocity, breakaway, bounds)
         if budget - solves <= 0:
             raise InfeasibleError(f"the minimum-time search used its budget of {budget} LPs "
                                   "while keeping the velocity positive between samples; "
                                   "raise max_lp_solves or num_samples")
-        search = minimum_time(lp, N, search.tf, rtol=rtol, max_lp_solves=budget - solves,
-                              tf_max=tf_max, coarse=False, deadline=deadline,
-                              lower=search.lower)
+        search = again(search, budget - solves)
         solves += search.lp_solves
     return search, solves, rounds
 
@@ -128,7 +130,8 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
                         friction=None, positive=False, num_samples=None, xf=None, x0=None,
                         solver=None, tf_rtol=None, velocity_epsilon=None,
                         breakaway_margin=None, max_lp_solves=None, desensitize=None,
-                        sensitivity_order=1, eliminate_rigid_body=None, robust=None):
+                        sensitivity_order=1, eliminate_rigid_body=None, robust=None,
+                        constraints=None):
     """Minimum-time rest-to-rest input by linear programming (Eqs. 4-16).
 
     The input is sampled on ``N`` equal intervals (zero-order hold).  With
@@ -188,6 +191,18 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
         Range-robust design: the residual of the plant with the parameter
         scaled by each factor is bounded by the tolerance (multi-model LP,
         :mod:`ctrlfric.robust`).  Cannot be combined with ``desensitize``.
+    constraints : list, optional
+        User constraints (:mod:`ctrlfric.constraints`):
+        :class:`~ctrlfric.StateBound` (also :func:`~ctrlfric.deflection_limit`,
+        :func:`~ctrlfric.velocity_limit`) and :class:`~ctrlfric.SlewRate` are
+        rows of the same LP and keep the fast search; state bounds hold at
+        the samples and between them (cuts), to ``1e-6`` of the bound's
+        scale.  Callables ``f(x, u, t) -> list of cvxpy.Constraint`` (``x``
+        the states in physical units, shape ``(nstates, N + 1)``, ``u`` the
+        ``N`` inputs, ``t`` the sample times) make the search continue
+        through cvxpy from the LP's minimum time (25 % steps, then bisection
+        to ``tf_rtol``: 30 to 40 cvxpy solves, seconds instead of a tenth of
+        one); they hold at the samples only.
 
     Returns
     -------
@@ -266,20 +281,158 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     augmentation = augmentation_for(manoeuvre, parameter_names(desensitize), robust,
                                     sensitivity_order=sensitivity_order,
                                     eliminate_rigid_body=eliminate_rigid_body)
-    lp = RestToRestLP.for_manoeuvre(
+    user, callables = _user_constraints(manoeuvre, constraints)
+    lp = _lp(manoeuvre, augmentation, settings, user)
+    _check_size(lp, N)
+    search, lp_solves, cut_rounds = _search(lp, manoeuvre, settings, started, callables)
+    return _result(manoeuvre, augmentation, lp, search, settings, started, lp_solves,
+                   cut_rounds, user + callables, "time")
+
+
+def design_fixed_time(sys, final_state=None, tf=None, initial_state=0, *, umax, umin=None,
+                      friction=None, positive=False, objective="fuel", constraints=None,
+                      num_samples=None, xf=None, x0=None, solver=None, velocity_epsilon=None,
+                      breakaway_margin=None, desensitize=None, sensitivity_order=1,
+                      eliminate_rigid_body=None):
+    """Rest-to-rest input at a given final time that minimises fuel, peak force or energy.
+
+    The same sampled problem as :func:`design_rest_to_rest` (Eqs. 4-16 with
+    the friction constraints, the intersample cuts and the user's
+    ``constraints``) at a fixed ``tf``, with the target reached exactly and
+    an objective over the input samples, solved through cvxpy
+    (:mod:`ctrlfric.convex`):
+
+    * ``'fuel'``: ``sum |u_k| dt`` (an LP);
+    * ``'peak'``: ``max |u_k|`` (an LP);
+    * ``'energy'``: ``sum u_k^2 dt`` (a QP, Clarabel).
+
+    Parameters
+    ----------
+    sys : control.StateSpace or MassSpringChain
+    final_state : array_like
+        Target state (alias ``xf``).
+    tf : float
+        Final time (s); at least the minimum time of
+        :func:`design_rest_to_rest` (at the minimum time every objective has
+        the same, single solution).
+    initial_state : array_like or 0, optional
+        Initial state (alias ``x0``).
+    umax, umin, friction, positive, num_samples, velocity_epsilon, breakaway_margin
+        As in :func:`design_rest_to_rest`.
+    objective : {'fuel', 'peak', 'energy'}
+    constraints : list, optional
+        :class:`~ctrlfric.StateBound`, :class:`~ctrlfric.SlewRate` and cvxpy
+        callables ``f(x, u, t)`` (:mod:`ctrlfric.constraints`).
+    solver : str, optional
+        cvxpy solver name (default Clarabel).
+    desensitize, sensitivity_order, eliminate_rigid_body
+        As in :func:`design_rest_to_rest`.
+
+    Returns
+    -------
+    DesignResult
+        ``objective`` names the objective, ``tf_certified`` is False and
+        ``tf_lower`` NaN (the time is given, not minimised); verified like
+        every design.
+
+    Raises
+    ------
+    InfeasibleError
+        No input reaches the target at ``tf`` (it is below the minimum time,
+        or the constraints exclude every input).
+    CtrlfricError
+        Bad arguments, as in :func:`design_rest_to_rest`, or an unknown
+        objective.
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> sys = cf.mass_spring_chain([1.0], [])
+    >>> res = cf.design_fixed_time(sys, [1.0, 0.0], 3.0, umax=1, objective="fuel",
+    ...                            num_samples=60)
+    >>> res.success, [round(float(t), 2) for t in res.switch_times]  # bang-off-bang
+    (True, [0.38, 2.62])
+    """
+    final_state = keyword_alias(final_state, xf, "final_state", "xf")
+    initial_state = keyword_alias(initial_state, x0, "initial_state", "x0", default=0)
+    started = _time.perf_counter()
+    manoeuvre = Manoeuvre(sys, final_state, initial_state, umax=umax, umin=umin,
+                          friction=friction, positive=positive)
+    if objective not in OBJECTIVES:
+        raise CtrlfricError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
+    if tf is None:
+        raise CtrlfricError("give tf, the final time of the fixed-time design")
+    tf = finite_scalar(tf, "tf", positive=True)
+    settings = _Settings.read(num_samples, None, velocity_epsilon, breakaway_margin, None,
+                              None)
+    N = settings.num_samples
+    augmentation = augmentation_for(manoeuvre, parameter_names(desensitize), None,
+                                    sensitivity_order=sensitivity_order,
+                                    eliminate_rigid_body=eliminate_rigid_body)
+    user, callables = _user_constraints(manoeuvre, constraints)
+    lp = _lp(manoeuvre, augmentation, settings, user)
+    _check_size(lp, N)
+    stuck_tolerance = get("equivalent.stuck_tolerance") * manoeuvre.length / \
+        manoeuvre.time_scale
+
+    def solve(*_):
+        sol = solve_convex(lp, tf, N, manoeuvre, callables, objective=objective, solver=solver)
+        return MinimumTimeSearch(tf=tf, lower=np.nan, solution=sol, lp_solves=1,
+                                 history=[(N, tf, 1.0)])
+
+    search, solves, rounds = _with_cuts(lp, N, stuck_tolerance, solve, solve,
+                                        settings.max_lp_solves)
+    _sampling_check(manoeuvre.plant, tf, N)
+    return _result(manoeuvre, augmentation, lp, search, settings, started, solves, rounds,
+                   user + callables, objective, solver=f"cvxpy:{solver or 'CLARABEL'}")
+
+
+def _user_constraints(manoeuvre, constraints):
+    """The state bounds and slew rates (checked at the end states), and the callables."""
+    bounds, slews, callables = split_constraints(constraints)
+    for bound in bounds:
+        c = bound.vector(manoeuvre.sys.state_labels)
+        for name, x in (("initial", manoeuvre.initial_state), ("final", manoeuvre.final_state)):
+            value = float(c @ x)
+            if not bound.lower <= value <= bound.upper:
+                raise CtrlfricError(f"the {name} state violates {bound.name!r}: its value "
+                                    f"{value:g} is outside [{bound.lower:g}, {bound.upper:g}]")
+    return bounds + slews, callables
+
+
+def _lp(manoeuvre, augmentation, settings, user):
+    """The LP of the manoeuvre with the user's state bounds (mirrored) and slew rate."""
+    nx = augmentation.plant.nstates
+    rows = []
+    for bound in user:
+        if isinstance(bound, StateBound):  # c . x = (direction c) . x_mirrored
+            c = np.zeros(nx)
+            c[:manoeuvre.plant.nstates] = manoeuvre.mirror(bound.vector(
+                manoeuvre.sys.state_labels))
+            rows.append((c, bound.lower, bound.upper))
+    slews = [b.max_change for b in user if isinstance(b, SlewRate)]
+    return RestToRestLP.for_manoeuvre(
         manoeuvre, augmentation, velocity_epsilon=settings.velocity_epsilon,
         breakaway_margin=settings.breakaway_margin, solver=settings.solver,
-        tol=get("design.solver_tol"), exact_tol=get("design.exact_solver_tol"))
-    _check_size(lp, N)
-    search, lp_solves, cut_rounds = _search(lp, manoeuvre, settings, started)
+        tol=get("design.solver_tol"), exact_tol=get("design.exact_solver_tol"),
+        state_bounds=rows, slew_rate=min(slews) if slews else None)
+
+
+def _result(manoeuvre, augmentation, lp, search, settings, started, lp_solves, cut_rounds,
+            constraints, objective, solver=None):
+    """Equivalent input, verification and the :class:`DesignResult` of a search."""
+    N = settings.num_samples
     solution = search.solution
     stuck, arriving, u_eq = _equivalent_input(manoeuvre, lp, solution, N)
     design_seconds = _time.perf_counter() - started
     time = np.linspace(0.0, search.tf, N + 1)
     nx = manoeuvre.plant.nstates
     checked = _time.perf_counter()
+    checkable = [c for c in constraints if isinstance(c, StateBound | SlewRate)]
     verification = verify_input(manoeuvre, time, manoeuvre.mirror(solution.inputs),
-                                manoeuvre.mirror(u_eq), stuck=stuck)
+                                manoeuvre.mirror(u_eq), stuck=stuck, constraints=checkable)
+    certified = objective == "time" and bool(
+        search.tf - search.lower <= 1.01 * settings.tf_rtol * search.tf)
     return DesignResult(
         manoeuvre=manoeuvre, augmentation=augmentation, search=search,
         verification=verification, num_samples=N,
@@ -287,26 +440,49 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
         states=manoeuvre.mirror(solution.states[:nx]),
         augmented_states=manoeuvre.mirror(solution.states[nx:]), stuck=stuck,
         arriving=arriving, lp_solves=lp_solves, cut_rounds=cut_rounds,
-        tf_certified=bool(search.tf - search.lower <= 1.01 * settings.tf_rtol * search.tf),
-        design_seconds=design_seconds, verify_seconds=_time.perf_counter() - checked,
-        solver=settings.solver, velocity_epsilon=lp.velocity_floor)
+        tf_certified=certified, design_seconds=design_seconds,
+        verify_seconds=_time.perf_counter() - checked, solver=solver or settings.solver,
+        velocity_epsilon=lp.velocity_floor, constraints=constraints, objective=objective)
 
 
-def _search(lp, manoeuvre, settings, started):
-    """The minimum-time search with cuts; refusals name a too-coarse sampling."""
+def _search(lp, manoeuvre, settings, started, callables=()):
+    """The minimum-time search with cuts (then with the cvxpy callables); refusals
+    name a too-coarse sampling."""
     T, N = manoeuvre.time_scale, settings.num_samples
     stuck_tolerance = get("equivalent.stuck_tolerance") * manoeuvre.length / T
+    budget, tf_max = settings.max_lp_solves, TF_MAX_FACTOR * T
+    deadline = started + get("design.max_seconds")
+    rtol = settings.tf_rtol
+
+    def lp_first():
+        return minimum_time(lp, N, T, rtol=rtol, coarse_samples=get("design.coarse_samples"),
+                            max_lp_solves=budget, tf_max=tf_max, deadline=deadline)
+
+    def lp_again(search, left):
+        return minimum_time(lp, N, search.tf, rtol=rtol, max_lp_solves=left, tf_max=tf_max,
+                            coarse=False, deadline=deadline, lower=search.lower)
+
+    def convex(search, left):
+        return convex_minimum_time(lp, N, manoeuvre, callables, search.lower, search.tf,
+                                   rtol=rtol, tf_max=tf_max, max_solves=left,
+                                   deadline=deadline)
+
     try:
-        out = _search_with_cuts(lp, N, T, stuck_tolerance, settings.tf_rtol,
-                                get("design.coarse_samples"), settings.max_lp_solves,
-                                TF_MAX_FACTOR * T, started + get("design.max_seconds"))
+        search, solves, rounds = _with_cuts(lp, N, stuck_tolerance, lp_first, lp_again,
+                                            budget)
+        if callables:
+            found = search
+            search, more, extra = _with_cuts(lp, N, stuck_tolerance,
+                                             lambda: convex(found, budget - solves), convex,
+                                             budget - solves)
+            solves, rounds = solves + more, rounds + extra
     except (InfeasibleError, SolverError) as err:
         hint = _sampling_hint(manoeuvre.plant, T, N)
         if hint:
             raise type(err)(f"{err}; {hint}") from None
         raise
-    _sampling_check(manoeuvre.plant, out[0].tf, N)
-    return out
+    _sampling_check(manoeuvre.plant, search.tf, N)
+    return search, solves, rounds
 
 
 def _equivalent_input(manoeuvre, lp, solution, N):

@@ -29,7 +29,7 @@ from scipy.linalg import expm
 
 from .equivalent import stuck_intervals
 
-__all__ = ["IntersampleGrid", "CutSet", "find_cuts", "fastest_period"]
+__all__ = ["IntersampleGrid", "CutSet", "find_cuts", "find_bound_cuts", "fastest_period"]
 
 #: sub-sample points per period of the fastest mode
 POINTS_PER_PERIOD = 16
@@ -70,14 +70,20 @@ def points_per_interval(dt, period):
 
 
 class IntersampleGrid:
-    """Velocity rows ``c(tau)``, ``g(tau)`` at the fractions ``j / M`` of an interval.
+    """Rows ``c(tau)``, ``g(tau)`` of an output at the fractions ``j / M`` of an interval.
+
+    The output ``y = r . x`` (the frictional velocity by default) at
+    ``t_k + tau`` is ``c(tau) . x_k + g(tau) u_k`` for the held input ``u_k``,
+    with ``c(tau) = r e^{A tau}`` and ``g(tau) = r int_0^tau e^{A s} B ds``.
 
     Parameters
     ----------
     A, B : ndarray
         Continuous-time plant (``B`` of shape ``(n,)``).
-    velocity_index : int
-        Row of the frictional velocity.
+    velocity_index : int, optional
+        Row of the frictional velocity (``r`` its unit vector).
+    row : array_like, optional
+        ``r`` for any other output (a :class:`~ctrlfric.StateBound`).
 
     Examples
     --------
@@ -88,11 +94,14 @@ class IntersampleGrid:
     (array([1., 1., 1.]), array([0.25, 0.5 , 0.75]))
     """
 
-    def __init__(self, A, B, velocity_index):
+    def __init__(self, A, B, velocity_index=None, row=None):
         self.A, self.B = np.asarray(A, float), np.asarray(B, float)
-        self.vel = int(velocity_index)
-        self.period = fastest_period(self.A)
         n = self.B.size
+        if row is None:
+            row = np.zeros(n)
+            row[int(velocity_index)] = 1.0
+        self.row = np.asarray(row, float)
+        self.period = fastest_period(self.A)
         self._aug = np.zeros((n + 1, n + 1))  # [[A, B], [0, 0]]: exp gives (Phi, Gamma)
         self._aug[:n, :n] = self.A
         self._aug[:n, n] = self.B
@@ -109,7 +118,7 @@ class IntersampleGrid:
             g = np.empty(points - 1)
             E = step.copy()
             for j in range(points - 1):
-                c[j], g[j] = E[self.vel, :n], E[self.vel, n]
+                c[j], g[j] = self.row @ E[:n, :n], self.row @ E[:n, n]
                 E = E @ step
             hit = (c, g)
             if len(self._cache) > 64:
@@ -124,21 +133,21 @@ class IntersampleGrid:
         if hit is None:
             n = self.B.size
             E = expm(self._aug * (dt * fraction))
-            hit = (E[self.vel, :n], E[self.vel, n])
+            hit = (self.row @ E[:n, :n], self.row @ E[:n, n])
             if len(self._cache) > 4096:
                 self._cache.clear()
             self._cache[key] = hit
         return hit
 
     def minima(self, states, inputs, bias, dt, points):
-        """Smallest velocity of every interval and where it is (fraction of ``dt``).
+        """Smallest output of every interval and where it is (fraction of ``dt``).
 
         The grid minimum (samples included) is refined by the vertex of the
         parabola through it and its neighbours, evaluated exactly where it
         lies lower: a narrow dip between grid points is found too.
         """
         inner = self.velocities(states, inputs, bias, dt, points)
-        v = states[self.vel]
+        v = self.row @ states
         V = np.vstack([v[:-1], inner, v[1:]])  # fractions j / points, j = 0..points
         N = V.shape[1]
         j = np.argmin(V, axis=0)
@@ -157,7 +166,7 @@ class IntersampleGrid:
         return best, np.where(inside, frac, j / points)
 
     def velocities(self, states, inputs, bias, dt, points):
-        """Velocity at the interior points of every interval, shape ``(points - 1, N)``."""
+        """Output at the interior points of every interval, shape ``(points - 1, N)``."""
         c, g = self.rows(dt, points)
         return c @ states[:, :-1] + g[:, None] * (np.asarray(inputs) - bias)[None, :]
 
@@ -175,6 +184,8 @@ class CutSet:
     breakaway : set of int
         Samples ``k`` at which the body leaves stiction: the force on it is
         kept ``>= f_s`` plus the breakaway margin.
+    bounds : set of (int, int, float)
+        ``(b, k, f)``: state bound ``b`` kept at ``t_k + f dt``.
 
     Examples
     --------
@@ -187,9 +198,10 @@ class CutSet:
     points: int
     velocity: set = field(default_factory=set)
     breakaway: set = field(default_factory=set)
+    bounds: set = field(default_factory=set)
 
     def __len__(self):
-        return len(self.velocity) + len(self.breakaway)
+        return len(self.velocity) + len(self.breakaway) + len(self.bounds)
 
 
 def find_cuts(lp, solution, stuck_tolerance):
@@ -254,3 +266,64 @@ def find_cuts(lp, solution, stuck_tolerance):
     breakaway = [int(k) for k in leaving
                  if force[k] < lp.breakaway_force * (1 - 1e-9) and int(k) not in cuts.breakaway]
     return velocity, breakaway
+
+
+#: a state bound is cut where the solution passes it by more than this fraction of the
+#: bound's row scale (the exact LP holds its rows to 1e-7 of it, the check to 1e-6)
+BOUND_SLACK = 1e-8
+
+
+def find_bound_cuts(lp, solution):
+    """State-bound points between samples that ``solution`` violates.
+
+    Parameters
+    ----------
+    lp : RestToRestLP
+        The LP that gave ``solution``, with its ``state_bounds``.
+    solution : SampledSolution
+
+    Returns
+    -------
+    list of (int, int, float)
+        ``(b, k, f)``: bound ``b`` passed inside interval ``k`` by more than
+        ``1e-8`` of its row scale; the cut keeps it at ``t_k + f dt``, at the
+        worst grid point and at the fractions ``SPREAD``.
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> from ctrlfric.lp import RestToRestLP
+    >>> plant = cf.plant.frictional_plant(cf.mass_spring_chain([1.0, 1.0], 1.0))
+    >>> stretch = ([-1, 1, 0, 0], -0.2, 0.2)  # |x2 - x1| <= 0.2, kept at the samples only
+    >>> lp = RestToRestLP(plant, [0, 0, 0, 0], [1, 1, 0, 0], -1, 1, time_scale=2.0,
+    ...                   velocity_epsilon=1e-6, breakaway_margin=1e-6, state_bounds=[stretch])
+    >>> sol = lp.solve(6.0, 6, exact=True)
+    >>> float(abs(sol.states[1] - sol.states[0]).max()) < 0.2  # at the samples
+    True
+    >>> sorted({k for _, k, _ in find_bound_cuts(lp, sol)})  # passed between them
+    [1, 4]
+    """
+    if not lp.state_bounds:
+        return []
+    N = solution.num_samples
+    dt = solution.tf / N
+    points = lp.cut_set(N, dt).points
+    x, u = solution.states, solution.inputs
+    bias = lp.coulomb or 0.0
+    done = lp.cuts[N].bounds
+    out = []
+    for b, (grid, (c, lo, hi)) in enumerate(zip(lp.bound_grids, lp.state_bounds, strict=True)):
+        y = c @ x
+        V = np.vstack([y[:-1], grid.velocities(x, u, bias, dt, points), y[1:]])
+        slack = BOUND_SLACK * lp.bound_scale(b)
+        for side, worst in ((lo, np.argmin(V, axis=0)), (hi, np.argmax(V, axis=0))):
+            if not np.isfinite(side):
+                continue
+            value = V[worst, np.arange(N)]
+            passed = value < side - slack if side == lo else value > side + slack
+            for k in np.flatnonzero(passed & (worst > 0) & (worst < points)):
+                for f in (worst[k] / points, *SPREAD):
+                    cut = (b, int(k), round(float(f), 9))
+                    if cut not in done:
+                        out.append(cut)
+    return list(dict.fromkeys(out))

@@ -143,12 +143,19 @@ class RestToRestLP:
         Condense the states that the frictional velocity does not depend on
         into final rows (see the module notes).  For models whose final
         conditions are independent, such as sensitivity models.
+    state_bounds : sequence of (ndarray, float, float), optional
+        ``(c, lower, upper)``: ``lower <= c . x <= upper`` at samples ``1..N-1``
+        (in this LP's coordinates, ``c`` over all of its states) and, through
+        cuts, between the samples (:class:`ctrlfric.StateBound`).
+    slew_rate : float, optional
+        Largest ``|u_{k+1} - u_k|`` (:class:`ctrlfric.SlewRate`).
     """
 
     def __init__(self, plant, initial_state, final_state, umin, umax, *, coulomb=None,
                  static=None, time_scale, velocity_epsilon, breakaway_margin,
                  solver="clarabel", tol=1e-9, state_scale=None, free_final=(),
-                 final_tolerance=None, condense=False, exact_tol=None):
+                 final_tolerance=None, condense=False, exact_tol=None, state_bounds=(),
+                 slew_rate=None):
         self.plant = plant
         self.x0 = np.asarray(initial_state, float)
         self.xf = np.asarray(final_state, float)
@@ -184,14 +191,21 @@ class RestToRestLP:
                 raise InfeasibleError(
                     f"the first input must exceed {self.breakaway:g} to break the "
                     f"frictional body away (Eq. 11), above umax = {self.umax:g}; raise umax")
+        self.state_bounds = [(np.asarray(c, float), float(lo), float(hi))
+                             for c, lo, hi in state_bounds]
+        self.slew_rate = None if slew_rate is None else float(slew_rate)
         if condense:
-            self.tracked, self.condensed = tracked_states(plant.A, plant.velocity_index)
+            bounded = [int(i) for c, _, _ in self.state_bounds for i in np.flatnonzero(c)]
+            self.tracked, self.condensed = tracked_states(plant.A, plant.velocity_index,
+                                                          also=bounded)
         else:
             self.tracked, self.condensed = np.arange(nx), np.arange(0)
         self._continuous = ct.ss(plant.A, plant.B[:, None], np.eye(nx), np.zeros((nx, 1)))
         self._pattern = {}
         self._solvers = SolverCache()
         self.intersample = IntersampleGrid(plant.A, plant.B, plant.velocity_index)
+        self.bound_grids = [IntersampleGrid(plant.A, plant.B, row=c)
+                            for c, _, _ in self.state_bounds]
         self.cuts = {}
 
     @classmethod
@@ -235,16 +249,25 @@ class RestToRestLP:
             self.cuts[N] = CutSet(points)
         return self.cuts[N]
 
-    def add_cuts(self, N, dt, velocity=(), breakaway=()):
+    def add_cuts(self, N, dt, velocity=(), breakaway=(), bounds=()):
         """Add cut rows at ``N`` samples (see :func:`ctrlfric.intersample.find_cuts`)."""
         cuts = self.cut_set(N, dt)
         cuts.velocity.update(velocity)
         cuts.breakaway.update(breakaway)
+        cuts.bounds.update(bounds)
+
+    def bound_scale(self, b):
+        """``r = max |c_i D_i|`` of state bound ``b``: its rows are divided by it."""
+        return float(np.max(np.abs(self.state_bounds[b][0] * self.state_scale)))
 
     def _cut_rows(self, tf, N, nvar):
-        """Inequality rows ``A x <= b`` of the cuts at ``N`` (scaled), or None."""
+        """Elastic inequality rows ``A x <= b`` beyond the paper's (scaled), or None.
+
+        State bounds at the samples, slew-rate rows, and the cuts at ``N``:
+        intersample velocity, breakaway, state bounds between samples.
+        """
         cuts = self.cuts.get(N)
-        if not cuts:
+        if not (cuts or self.state_bounds or self.slew_rate is not None):
             return None
         plant, V, D, s = self.plant, self.tracked, self.state_scale, self.input_scale
         nv, nz = V.size, V.size * N
@@ -267,12 +290,38 @@ class RestToRestLP:
             vals.append(-input_coef)
             rhs.append(const - bound)
 
+        fc = self.coulomb or 0.0
+        for b, (cb, lo, hi) in enumerate(self.state_bounds):  # at samples 1..N-1
+            r = self.bound_scale(b)
+            for k in range(1, N):
+                if np.isfinite(lo):
+                    add(k, cb * D / r, 0.0, lo / r)
+                if np.isfinite(hi):
+                    add(k, -cb * D / r, 0.0, -hi / r)
+        if self.slew_rate is not None:  # |w_{k+1} - w_k| <= slew / s, as two rows each
+            m = self.slew_rate / s
+            for k in range(N - 1):
+                for sign in (1.0, -1.0):
+                    r = len(rhs)
+                    rows.extend([r, r])
+                    cols.extend([nz + k + 1, nz + k])
+                    vals.extend([sign / m, -sign / m])
+                    rhs.append(1.0)
+        cuts = cuts or CutSet(0)
         Dv, floor = D[vel], self.velocity_floor
         for k, fraction in sorted(cuts.velocity):  # v >= eps
             c, g = self.intersample.row_at(tf / N, fraction)
             add(k, c * D / Dv, g * s / Dv, (g * self.coulomb + floor) / Dv)
         for k in sorted(cuts.breakaway):
             add(k, plant.A[vel] * D / (plant.input_gain * s), 1.0, self.breakaway_force / s)
+        for b, k, fraction in sorted(cuts.bounds):  # lower <= c . x(t_k + tau) <= upper
+            _, lo, hi = self.state_bounds[b]
+            r = self.bound_scale(b)
+            c, g = self.bound_grids[b].row_at(tf / N, fraction)
+            if np.isfinite(lo):
+                add(k, c * D / r, g * s / r, (lo + g * fc) / r)
+            if np.isfinite(hi):
+                add(k, -c * D / r, -g * s / r, -(hi + g * fc) / r)
         # elastic like the final rows: a cut may be missed by the slack sigma, so the
         # reach LP always has an answer and the exact LP (sigma = 0) enforces every cut
         m = len(rhs)
@@ -447,19 +496,33 @@ class RestToRestLP:
             advice = "try solver='highs' or" if solver != "highs" else "try"
             raise SolverError(f"the LP solver {solver!r} failed at t_f = {tf:.6g} s, "
                               f"N = {N}: {out.message}; {advice} a different num_samples")
+        sol = self.solution(out.x, tf, N, exact, out.message, out.iterations)
+        if derivative and not exact and out.marginals_eq is not None:
+            sol.dphi_dtf = self._value_derivative(lp, out, tf, N)
+        return sol
+
+    def solution(self, x, tf, N, exact, status="", iterations=0):
+        """The :class:`SampledSolution` of the LP's variables ``x`` at ``tf``.
+
+        Raises
+        ------
+        InfeasibleError
+            Exact form with a slack ``sigma`` above ``EXACT_TOLERANCE`` (the
+            target is missed); the error carries ``slack``.
+        """
         nv = self.tracked.size
         nz = nv * N
-        alpha, sigma = out.x[nz + N], out.x[nz + N + 1]
+        alpha, sigma = x[nz + N], x[nz + N + 1]
         if exact and sigma > EXACT_TOLERANCE:
             err = InfeasibleError(f"the sampled LP cannot reach the final state at "
                                   f"t_f = {tf:.6g} s with N = {N} (it misses it by "
                                   f"{sigma:.2g} in scaled units)")
             err.slack = float(sigma)
             raise err
-        u = out.x[nz:nz + N]
+        u = x[nz:nz + N]
         z = np.empty((self.plant.nstates, N + 1))
         z[:, 0] = self.x0 / self.state_scale
-        z[self.tracked, 1:] = out.x[:nz].reshape(N, nv).T
+        z[self.tracked, 1:] = x[:nz].reshape(N, nv).T
         if self.condensed.size:
             As, Bs, bias = self._scaled_model(tf, N)
             z[self.condensed] = propagate(As, Bs, bias, z[:, 0], u)[self.condensed]
@@ -467,12 +530,8 @@ class RestToRestLP:
         states[:, 0] = self.x0
         inputs = u * self.input_scale
         phi = 1.0 if exact else float(alpha - ELASTIC_PENALTY * sigma)
-        slope = None
-        if derivative and not exact and out.marginals_eq is not None:
-            slope = self._value_derivative(lp, out, tf, N)
         return SampledSolution(tf=float(tf), num_samples=N, phi=phi, inputs=inputs,
-                               states=states, solver_status=out.message,
-                               iterations=out.iterations, dphi_dtf=slope)
+                               states=states, solver_status=status, iterations=iterations)
 
     def _value_derivative(self, lp, out, tf, N):
         """``dphi/dt_f`` of the reach LP from its marginals (envelope theorem).
@@ -488,7 +547,7 @@ class RestToRestLP:
         return float(out.marginals_eq @ d_eq + out.marginals_ub @ d_ub)
 
 
-def tracked_states(A, velocity_index):
+def tracked_states(A, velocity_index, also=()):
     """Split the states into those the velocity depends on and the others.
 
     Parameters
@@ -497,6 +556,8 @@ def tracked_states(A, velocity_index):
         Continuous state matrix.
     velocity_index : int
         State whose trajectory is constrained (the frictional velocity).
+    also : sequence of int, optional
+        Further states whose trajectory is constrained (state bounds).
 
     Returns
     -------
@@ -515,6 +576,7 @@ def tracked_states(A, velocity_index):
     drives = np.asarray(A) != 0
     tracked = np.zeros(drives.shape[0], dtype=bool)
     tracked[velocity_index] = True
+    tracked[list(also)] = True
     while True:
         grown = tracked | drives[tracked].any(axis=0)
         if (grown == tracked).all():

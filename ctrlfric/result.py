@@ -86,6 +86,12 @@ class DesignResult:
         LP backend and the status of the exact LP.
     velocity_epsilon : float
         ``eps`` of Eq. (10) in m/s.
+    constraints : list
+        The user's constraints (:mod:`ctrlfric.constraints`).
+    objective : str
+        ``'time'`` (minimum time, :func:`~ctrlfric.design_rest_to_rest`) or the
+        objective of :func:`~ctrlfric.design_fixed_time` (``'fuel'``,
+        ``'peak'``, ``'energy'``).
     final_state_error : float
         Largest final-state error of an independent ZOH propagation of the LP
         input, relative to the move length (positions) and length / tf
@@ -121,7 +127,7 @@ class DesignResult:
     def __init__(self, *, manoeuvre, augmentation, search, verification, num_samples,
                  inputs, inputs_equivalent, states, augmented_states, stuck, arriving,
                  lp_solves, cut_rounds, tf_certified, design_seconds, verify_seconds, solver,
-                 velocity_epsilon):
+                 velocity_epsilon, constraints=(), objective="time"):
         self.manoeuvre = manoeuvre
         self.augmentation = augmentation
         self.search = search
@@ -146,6 +152,8 @@ class DesignResult:
         self.solver = solver
         self.solver_status = search.solution.solver_status
         self.velocity_epsilon = velocity_epsilon
+        self.constraints = list(constraints)
+        self.objective = objective
         self.pulses = PulseSequence.from_samples(self.time, inputs_equivalent, self.umin,
                                                  self.umax, stops=arriving)
         self.switch_times = self.pulses.switch_times
@@ -223,7 +231,8 @@ class DesignResult:
         lines = [
             f"rest-to-rest design: {'verified' if self.success else 'FAILED verification'}",
             f"  t_f = {self.tf:.6f} s   (N = {self.num_samples}, dt = {self.dt:.3e} s)"
-            + ("" if self.tf_certified else
+            + (f"   fixed, minimum {self.objective}" if self.objective != "time" else
+               "" if self.tf_certified else
                f"   minimum only bracketed: >= {self.tf_lower:.6f} s"),
             f"  LP solves = {self.lp_solves}, design time = {self.design_seconds:.3f} s "
             f"({self.solver})",

@@ -73,8 +73,11 @@ def propagate_zoh(plant, time, inputs, initial_state, bias=0.0):
     return np.column_stack(out)
 
 
-def intersample_velocity(plant, time, inputs, states, bias=0.0, points=None):
-    """Frictional velocity inside every hold interval, from the continuous model.
+def intersample_velocity(plant, time, inputs, states, bias=0.0, points=None, row=None):
+    """Frictional velocity (or another output) inside every hold interval.
+
+    Computed from the continuous model with this module's own matrix
+    exponentials.
 
     Parameters
     ----------
@@ -88,11 +91,14 @@ def intersample_velocity(plant, time, inputs, states, bias=0.0, points=None):
     points : int, optional
         Points per interval (interior fractions ``j / points``); default: at
         least 16, and 16 per period of the plant's fastest mode.
+    row : array_like, optional
+        Coefficients ``r`` of another output ``r . x`` (default: the
+        frictional velocity).
 
     Returns
     -------
     ndarray, shape (points - 1, N)
-        Velocity of the frictional body at ``t_k + j dt_k / points``.
+        The output at ``t_k + j dt_k / points``.
 
     Examples
     --------
@@ -111,13 +117,19 @@ def intersample_velocity(plant, time, inputs, states, bias=0.0, points=None):
     if points is None:
         points = points_per_interval(float(dts.max()), fastest_period(plant.A))
     out = np.empty((points - 1, dts.size))
-    vel = plant.velocity_index
+    if row is None:
+        row = np.zeros(nx)
+        row[plant.velocity_index] = 1.0
+    row = np.asarray(row, float)
     drive = np.asarray(inputs, float) - bias
     for dt in np.unique(np.round(dts, 15)):
         cols = np.flatnonzero(np.round(dts, 15) == dt)
+        step = expm(aug * (dt / points))  # e^{aug tau} at tau = j dt / points, by powers
+        E = step
         for j in range(1, points):
-            E = expm(aug * (dt * j / points))
-            out[j - 1, cols] = E[vel, :nx] @ states[:, cols] + E[vel, nx] * drive[cols]
+            out[j - 1, cols] = (row @ E[:nx, :nx]) @ states[:, cols] \
+                + (row @ E[:nx, nx]) * drive[cols]
+            E = E @ step
     return out
 
 
@@ -163,6 +175,13 @@ class Verification:
         That energy relative to ``1/2 M_tot (L / t_f)^2``.
     response : FrictionResponseData
         The stick-slip simulation.
+    constraint_violation : float
+        Largest excursion of the ZOH-propagated trajectory beyond a
+        :class:`~ctrlfric.StateBound` (at the samples and at 64 points per
+        period of the fastest mode between them), relative to the bound's
+        scale ``max |c_i D_i|``, or of the input steps beyond a
+        :class:`~ctrlfric.SlewRate`, relative to ``max|u|`` (0 without
+        constraints).
     """
 
     passed: bool
@@ -181,6 +200,7 @@ class Verification:
     residual_energy: float | None
     residual_energy_ratio: float | None
     response: FrictionResponseData
+    constraint_violation: float = 0.0
 
 
 def acceptance_thresholds(stiction, **overrides):
@@ -216,6 +236,7 @@ def acceptance_thresholds(stiction, **overrides):
         "backward_rtol": get("verify.backward_rtol"),
         "velocity_rtol": get("verify.velocity_rtol"),
         "bounds_rtol": get("verify.bounds_rtol"),
+        "constraint_rtol": get("verify.constraint_rtol"),
     }
     out.update({k: v for k, v in overrides.items() if v is not None})
     return out
@@ -256,8 +277,35 @@ def _record(checks, limits, stiction, **figures):
                         stiction=stiction, **figures)
 
 
+def _constraint_checks(manoeuvre, time, inputs, applied, states, constraints, limits):
+    """Largest relative violation of the user's state bounds and slew rates."""
+    if not constraints:
+        return []
+    m, plant = manoeuvre, manoeuvre.plant
+    tf = float(time[-1] - time[0])
+    dts = np.diff(np.asarray(time, float))
+    points = 4 * points_per_interval(float(dts.max()), fastest_period(plant.A))
+    scale = m.state_scale(tf)
+    checks = []
+    for bound in constraints:
+        if hasattr(bound, "max_change"):  # a SlewRate, on the input that is applied
+            step = np.abs(np.diff(np.asarray(applied, float)))
+            excess = float(max(0.0, step.max() - bound.max_change)) if step.size else 0.0
+            checks.append((f"slew rate {bound.max_change:g} N", excess / m.input_span,
+                           limits["bounds_rtol"]))
+            continue
+        c = bound.vector(m.sys.state_labels)
+        y = np.r_[c @ states, intersample_velocity(
+            plant, time, inputs, states, bias=m.direction * m.coulomb, points=points,
+            row=c).ravel()]
+        excess = float(max(0.0, np.max(bound.lower - y), np.max(y - bound.upper)))
+        checks.append((bound.name, excess / float(np.max(np.abs(c * scale))),
+                       limits["constraint_rtol"]))
+    return checks
+
+
 def verify_input(manoeuvre, time, raw_inputs, equivalent_inputs, *, stuck=None,
-                 linear_rtol=None, position_rtol=None, energy_rtol=None):
+                 linear_rtol=None, position_rtol=None, energy_rtol=None, constraints=()):
     """Verify a sampled input of a manoeuvre.
 
     Parameters
@@ -271,6 +319,11 @@ def verify_input(manoeuvre, time, raw_inputs, equivalent_inputs, *, stuck=None,
         Intervals on which the design holds the body by static friction.
     linear_rtol, position_rtol, energy_rtol : float, optional
         Acceptance thresholds replacing those of :func:`acceptance_thresholds`.
+    constraints : sequence of StateBound or SlewRate, optional
+        The user's constraints, checked on the ZOH propagation of the LP
+        input at the samples and between them (state bounds, to ``1e-6`` of
+        the bound's scale) and on the applied input (slew rates, to
+        ``1e-9 max|u|``).
 
     Returns
     -------
@@ -341,10 +394,15 @@ def verify_input(manoeuvre, time, raw_inputs, equivalent_inputs, *, stuck=None,
             ("negative velocity between samples", -min(between, 0.0), limits["velocity_rtol"]),
         ]
     checks += nonlinear[1:]
+    user = _constraint_checks(m, time, raw_inputs, equivalent_inputs, states, constraints,
+                              limits)
+    checks += user
     return _record(checks, limits, stiction, linear_error=linear_error,
                    bounds_violation=violation,
                    min_frictional_velocity=float(vel.min()) if vel.size else 0.0,
-                   min_intersample_velocity=between, **figures)
+                   min_intersample_velocity=between,
+                   constraint_violation=max([value for _, value, _ in user], default=0.0),
+                   **figures)
 
 
 def verify_sequence(manoeuvre, sequence, *, dense_points=2000, backward_rtol=None):

@@ -114,7 +114,7 @@ def _fine_points(A, dt, floor=8):
     return int(min(512, max(floor, np.ceil(32 * w * dt / (2 * np.pi)))))
 
 
-def reference_feasible(case, tf, points=8, tol=1e-9, rounds=12):
+def reference_feasible(case, tf, points=8, tol=1e-9, rounds=12, bounds=()):
     """Does the dense LP at ``tf`` have an input that reaches the target?
 
     Constraints (positive direction, mirrored as ctrlfric does): final state
@@ -126,7 +126,9 @@ def reference_feasible(case, tf, points=8, tol=1e-9, rounds=12):
     (32 points per period of the fastest mode); every interior point where it
     is below ``-1e-8 L / t_f`` becomes another row and the LP is solved again
     (at most ``rounds`` times), so an input is returned only when it keeps the
-    body moving forward in continuous time.  Returns the input or None.
+    body moving forward in continuous time.  ``bounds``: ``(c, lower, upper)``
+    on ``c . x`` (positive direction) held the same way, at the samples and
+    between them.  Returns the input or None.
     """
     A, B = chain_matrices(case)
     n = len(case.masses)
@@ -153,45 +155,61 @@ def reference_feasible(case, tf, points=8, tol=1e-9, rounds=12):
         ds = (ends[0][1] - ends[1][1]) / (2 * h)
         A_eq = np.vstack([A_eq, dS / scale[:, None]])
         b_eq = np.r_[b_eq, -ds / scale]
-    bounds = [(lo, hi)] * N
-    if case.friction is None:
-        res = linprog(np.zeros(N), A_eq=A_eq, b_eq=b_eq, bounds=bounds, method="highs",
+    box = [(lo, hi)] * N
+    unit = np.zeros(2 * n)
+    unit[vel] = 1.0
+    # every output kept: (coefficients, lower, upper, row scale); the velocity >= 0 between
+    # samples (>= eps at them) with friction, and the user's bounds everywhere
+    outputs = [(unit, 0.0, np.inf, L / tf)] if case.friction is not None else []
+    outputs += [(np.asarray(c, float), lo_, hi_, float(np.max(np.abs(c * scale))))
+                for c, lo_, hi_ in bounds]
+    if not outputs:
+        res = linprog(np.zeros(N), A_eq=A_eq, b_eq=b_eq, bounds=box, method="highs",
                       options={"primal_feasibility_tolerance": tol})
         return res.x if res.status == 0 else None
-    bounds[0] = (max(lo, case.static * (1 + 1e-6)), hi)
-    rows = [-S[k][vel] for k in range(1, N)]  # velocity at sample k >= eps
-    rhs = [s[k][vel] - 1e-6 * L / tf for k in range(1, N)]
+    if case.friction is not None:
+        box[0] = (max(lo, case.static * (1 + 1e-6)), hi)
+    rows, rhs = [], []
 
-    def interior(frac, k):  # velocity at t_k + frac dt is row @ u + const
+    def keep(c, lo_, hi_, r, row, const, floor=0.0):  # lo_ + floor <= row @ u + const <= hi_
+        if np.isfinite(lo_):
+            rows.append(-row / r)
+            rhs.append((const - lo_ - floor) / r)
+        if np.isfinite(hi_):
+            rows.append(row / r)
+            rhs.append((hi_ - const) / r)
+
+    def interior(c, frac, k):  # c . x(t_k + frac dt) is row @ u + const
         Aj, Bj = _zoh(A, B, dt * frac)
-        row = Aj[vel] @ S[k]
-        row[k] += Bj[vel]
-        return row, Aj[vel] @ s[k] - Bj[vel] * fc
+        row = c @ Aj @ S[k]
+        row[k] += c @ Bj
+        return row, c @ Aj @ s[k] - (c @ Bj) * fc
 
-    for j in range(1, points):
-        for k in range(N):
-            row, const = interior(j / points, k)
-            rows.append(-row)
-            rhs.append(const)
+    for c, lo_, hi_, r in outputs:
+        floor = 1e-6 * L / tf if c is unit else 0.0
+        for k in range(1, N):  # at the samples
+            keep(c, lo_, hi_, r, c @ S[k], c @ s[k], floor)
+        for j in range(1, points):
+            for k in range(N):
+                keep(c, lo_, hi_, r, *interior(c, j / points, k))
     fine = _fine_points(A, dt)
     fracs = np.arange(1, fine) / fine
     flows = [_zoh(A, B, dt * f) for f in fracs]
     for _ in range(rounds):
-        res = linprog(np.zeros(N), A_ub=np.array(rows) / (L / tf),
-                      b_ub=np.array(rhs) / (L / tf), A_eq=A_eq, b_eq=b_eq, bounds=bounds,
-                      method="highs", options={"primal_feasibility_tolerance": tol})
+        res = linprog(np.zeros(N), A_ub=np.array(rows), b_ub=np.array(rhs), A_eq=A_eq,
+                      b_eq=b_eq, bounds=box, method="highs",
+                      options={"primal_feasibility_tolerance": tol})
         if res.status != 0:
             return None
         u = res.x
         x = np.einsum("kij,j->ki", S[:N], u) + s[:N]  # states at the samples
         added = 0
         for f, (Aj, Bj) in zip(fracs, flows, strict=True):
-            v = x @ Aj[vel] + Bj[vel] * (u - fc)
-            for k in np.flatnonzero(v < -1e-8 * L / tf):
-                row, const = interior(f, k)
-                rows.append(-row)
-                rhs.append(const)
-                added += 1
+            for c, lo_, hi_, r in outputs:
+                y = x @ (c @ Aj) + (c @ Bj) * (u - fc)
+                for k in np.flatnonzero((y < lo_ - 1e-8 * r) | (y > hi_ + 1e-8 * r)):
+                    keep(c, lo_, hi_, r, *interior(c, f, k))
+                    added += 1
         if not added:
             return u
     return None

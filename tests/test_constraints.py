@@ -1,0 +1,180 @@
+"""User constraints and fixed-time designs, checked against the test's own references."""
+
+import cvxpy as cp
+import numpy as np
+import pytest
+from oracles import Case, chain_matrices, propagate, reference_feasible
+
+import ctrlfric as cf
+
+EX = cf.paper.two_mass_example()
+
+
+def _case(res, distance):
+    chain = cf.plant.chain_from_statespace(res.sys)
+    return Case(masses=list(chain.masses), springs=list(chain.springs),
+                dampers=list(chain.dampers), actuated=chain.actuated, distance=distance,
+                umax=res.umax if not res.positive else max(abs(res.umin), res.umax),
+                static=res.friction.static if res.friction else 0.0,
+                coulomb=res.friction.coulomb if res.friction else 0.0,
+                positive=res.positive, desensitize=None, num_samples=res.num_samples)
+
+
+def _dense_output(res, c, points=64):
+    """``c . x`` of the LP input at the samples and at ``points - 1`` points inside every
+    interval, by the test's own matrix exponentials (positive direction, Coulomb bias)."""
+    case = _case(res, 0.0)
+    A, B = chain_matrices(case)
+    bias = res.direction * case.coulomb
+    x = propagate(A, B, res.time, res.inputs, bias)
+    out = [c @ x]
+    from oracles import _zoh
+
+    for j in range(1, points):
+        Aj, Bj = _zoh(A, B, res.dt * j / points)
+        out.append((c @ Aj) @ x[:, :-1] + (c @ Bj) * (res.inputs - bias))
+    return np.concatenate(out)
+
+
+@pytest.fixture(scope="module")
+def free():
+    target = cf.rigid_translation(EX.sys, 0.01)
+    return cf.design_rest_to_rest(EX.sys, target, umax=EX.umax, friction=EX.friction,
+                                  num_samples=200)
+
+
+def test_deflection_limit_holds_everywhere_and_matches_an_independent_lp(free):
+    stretch = np.array([-1.0, 1.0, 0.0, 0.0])
+    peak = np.abs(_dense_output(free, stretch)).max()
+    limit = 0.5 * peak
+    res = cf.design_rest_to_rest(EX.sys, free.final_state, umax=EX.umax, friction=EX.friction,
+                                 num_samples=200, constraints=[cf.deflection_limit(0, 1, limit)])
+    assert res.success, res.message
+    assert res.tf > free.tf  # the limit binds: the move takes longer
+    # the stated accuracy: 1e-6 of the bound's scale max|c_i D_i| = L
+    assert np.abs(_dense_output(res, stretch)).max() <= limit + 1e-6 * 0.01
+    # the dense LP of the test, with the same limit at and between the samples
+    case = _case(res, 0.01)
+    slack = limit + 1e-6 * 0.01  # what the design promises
+    bound = [(stretch, -slack, slack)]
+    assert reference_feasible(case, res.tf * (1 + 1e-6), bounds=bound) is not None
+    assert reference_feasible(case, res.tf * (1 - 1e-3), bounds=bound) is None
+
+
+def test_an_inactive_constraint_changes_nothing(free):
+    res = cf.design_rest_to_rest(EX.sys, free.final_state, umax=EX.umax, friction=EX.friction,
+                                 num_samples=200,
+                                 constraints=[cf.deflection_limit(0, 1, 1.0),
+                                              cf.velocity_limit(1, 100.0)])
+    assert res.success and res.cut_rounds == free.cut_rounds
+    assert res.tf == pytest.approx(free.tf, rel=1e-9)
+
+
+def test_velocity_limit_and_slew_rate(free):
+    vmax = 0.5 * np.abs(free.states[3]).max()
+    res = cf.design_rest_to_rest(EX.sys, free.final_state, umax=EX.umax, friction=EX.friction,
+                                 num_samples=200,
+                                 constraints=[cf.velocity_limit(1, vmax), cf.SlewRate(400.0)])
+    assert res.success, res.message
+    assert res.tf > free.tf
+    v2 = _dense_output(res, np.array([0.0, 0.0, 0.0, 1.0]))
+    assert np.abs(v2).max() <= vmax + 1e-6 * 0.01 / res.tf  # 1e-6 of the scale L / t_f
+    assert np.abs(np.diff(res.inputs_equivalent)).max() <= 400.0 * (1 + 1e-9)
+    assert np.abs(np.diff(free.inputs_equivalent)).max() > 400.0  # it did bind
+
+
+def test_a_violated_constraint_fails_verification(free):
+    stretch = cf.deflection_limit(0, 1, 0.25 * np.abs(free.states[1] - free.states[0]).max())
+    check = cf.verify.verify_input(free.manoeuvre, free.time, free.inputs,
+                                   free.inputs_equivalent, stuck=free.stuck,
+                                   constraints=[stretch])
+    assert not check.passed and check.constraint_violation > 1e-3
+    assert any("deflection x2 - x1" in f for f in check.failures)
+
+
+def test_cvxpy_callable_at_the_samples():
+    sys = cf.mass_spring_chain([1.0, 1.0], 1.0)
+    target = [1.0, 1.0, 0.0, 0.0]
+    base = cf.design_rest_to_rest(sys, target, umax=1, num_samples=60)
+    cap = 0.3
+
+    def first_half_gentle(x, u, t):  # at most 0.3 N while t < t_f / 2
+        return [cp.abs(u[t[:-1] < t[-1] / 2]) <= cap]
+
+    res = cf.design_rest_to_rest(sys, target, umax=1, num_samples=60,
+                                 constraints=[first_half_gentle])
+    assert res.success, res.message
+    assert res.tf > base.tf
+    early = res.time[:-1] < res.tf / 2
+    assert np.abs(res.inputs[early]).max() <= cap * (1 + 1e-6)
+    # the bracket is tight: slightly faster, the capped problem has no solution
+    assert res.tf - res.tf_lower <= 2e-7 * res.tf
+    with pytest.raises(cf.InfeasibleError):
+        cf.design_fixed_time(sys, target, res.tf_lower * (1 - 1e-4), umax=1, num_samples=60,
+                             objective="peak", constraints=[first_half_gentle])
+
+
+def test_bad_constraints_are_refused():
+    sys = cf.mass_spring_chain([1.0, 1.0], 1.0)
+    kw = dict(umax=1, num_samples=40)
+    with pytest.raises(cf.CtrlfricError, match="no state named 'x3'"):
+        cf.design_rest_to_rest(sys, [1, 1, 0, 0], constraints=[cf.deflection_limit(0, 2, 1)],
+                               **kw)
+    with pytest.raises(cf.CtrlfricError, match="final state violates"):
+        cf.design_rest_to_rest(sys, [1, 1, 0, 0], constraints=[
+            cf.StateBound({"x1": 1.0}, upper=0.5)], **kw)
+    with pytest.raises(cf.CtrlfricError, match="cf.StateBound, cf.SlewRate or callables"):
+        cf.design_rest_to_rest(sys, [1, 1, 0, 0], constraints=[3.0], **kw)
+    with pytest.raises(cf.CtrlfricError, match="must return cvxpy constraints"):
+        cf.design_rest_to_rest(sys, [1, 1, 0, 0], constraints=[lambda x, u, t: [True]], **kw)
+    with pytest.raises(cf.CtrlfricError, match="lower, upper or both"):
+        cf.StateBound([1, 0, 0, 0])
+    with pytest.raises(cf.CtrlfricError, match="positive"):
+        cf.SlewRate(-1.0)
+
+
+# ---- fixed-time designs ---------------------------------------------------------------
+
+RIGID = cf.mass_spring_chain([2.0], [])
+D, T, U, M = 1.0, 4.0, 1.0, 2.0
+
+
+def test_minimum_fuel_of_a_rigid_body_is_bang_off_bang():
+    res = cf.design_fixed_time(RIGID, [D, 0.0], T, umax=U, objective="fuel", num_samples=200)
+    assert res.success and res.objective == "fuel" and not res.tf_certified
+    # closed form: d = (U / m) tau (T - tau)
+    tau = (T - np.sqrt(T ** 2 - 4 * M * D / U)) / 2
+    np.testing.assert_allclose(res.switch_times, [tau, T - tau], atol=res.dt)
+    levels = [p["amplitude"] for p in res.pulses.pulses()]
+    assert levels == pytest.approx([U, -U], abs=1e-6)
+    fuel = np.sum(np.abs(res.inputs)) * res.dt
+    assert fuel == pytest.approx(2 * U * tau, rel=2 * res.dt / tau)
+
+
+def test_minimum_peak_and_energy_of_a_rigid_body():
+    peak = cf.design_fixed_time(RIGID, [D, 0.0], T, umax=U, objective="peak", num_samples=200)
+    p = 4 * M * D / T ** 2  # bang-bang at the smallest force that arrives in time
+    assert peak.success and np.abs(peak.inputs).max() == pytest.approx(p, rel=1e-6)
+    energy = cf.design_fixed_time(RIGID, [D, 0.0], T, umax=U, objective="energy",
+                                  num_samples=200)
+    t = energy.time[:-1] + energy.dt / 2
+    linear = 6 * M * D / T ** 2 * (1 - 2 * t / T)  # the continuous minimum-energy force
+    assert energy.success
+    np.testing.assert_allclose(energy.inputs, linear, atol=1e-3 * np.abs(linear).max())
+
+
+def test_at_the_minimum_time_every_objective_gives_the_minimum_time_input(free):
+    for objective in ("fuel", "peak", "energy"):
+        res = cf.design_fixed_time(EX.sys, free.final_state, free.tf, umax=EX.umax,
+                                   friction=EX.friction, num_samples=200, objective=objective)
+        assert res.success, (objective, res.message)
+        # the feasible set is (nearly) one input: every sample agrees to 2 % of umax
+        np.testing.assert_allclose(res.inputs, free.inputs, atol=2e-2 * EX.umax)
+
+
+def test_fixed_time_below_the_minimum_is_infeasible(free):
+    with pytest.raises(cf.InfeasibleError):
+        cf.design_fixed_time(EX.sys, free.final_state, free.tf_lower * (1 - 1e-3),
+                             umax=EX.umax, friction=EX.friction, num_samples=200)
+    with pytest.raises(cf.CtrlfricError, match="objective must be one of"):
+        cf.design_fixed_time(RIGID, [1, 0], 4.0, umax=1, objective="time")
