@@ -459,8 +459,18 @@ def _search(lp, manoeuvre, settings, started, callables=()):
                             max_lp_solves=budget, tf_max=tf_max, deadline=deadline)
 
     def lp_again(search, left):
-        return minimum_time(lp, N, search.tf, rtol=rtol, max_lp_solves=left, tf_max=tf_max,
-                            coarse=False, deadline=deadline, lower=search.lower)
+        # cuts only remove inputs: the lower end stays infeasible, and when the exact LP
+        # still solves at the upper end the bracket is unchanged (one LP, not a search)
+        try:
+            sol = lp.solve(search.tf, N, exact=True)
+        except (InfeasibleError, SolverError):
+            again = minimum_time(lp, N, search.tf, rtol=rtol, max_lp_solves=left - 1,
+                                 tf_max=tf_max, coarse=False, deadline=deadline,
+                                 lower=search.lower)
+            again.lp_solves += 1
+            return again
+        return MinimumTimeSearch(tf=search.tf, lower=search.lower, solution=sol, lp_solves=1,
+                                 history=search.history + [(N, search.tf, 1.0)])
 
     def convex(search, left):
         return convex_minimum_time(lp, N, manoeuvre, callables, search.lower, search.tf,

@@ -291,22 +291,6 @@ class RestToRestLP:
             rhs.append(const - bound)
 
         fc = self.coulomb or 0.0
-        for b, (cb, lo, hi) in enumerate(self.state_bounds):  # at samples 1..N-1
-            r = self.bound_scale(b)
-            for k in range(1, N):
-                if np.isfinite(lo):
-                    add(k, cb * D / r, 0.0, lo / r)
-                if np.isfinite(hi):
-                    add(k, -cb * D / r, 0.0, -hi / r)
-        if self.slew_rate is not None:  # |w_{k+1} - w_k| <= slew / s, as two rows each
-            m = self.slew_rate / s
-            for k in range(N - 1):
-                for sign in (1.0, -1.0):
-                    r = len(rhs)
-                    rows.extend([r, r])
-                    cols.extend([nz + k + 1, nz + k])
-                    vals.extend([sign / m, -sign / m])
-                    rhs.append(1.0)
         cuts = cuts or CutSet(0)
         Dv, floor = D[vel], self.velocity_floor
         for k, fraction in sorted(cuts.velocity):  # v >= eps
@@ -329,7 +313,36 @@ class RestToRestLP:
         cols.extend([nz + N + 1] * m)
         vals.extend([-1.0] * m)
         A = sp.csr_matrix((vals, (rows, cols)), shape=(m, nvar))
-        return A, np.asarray(rhs, float)
+        blocks, rhs = [A], [np.asarray(rhs, float)]
+        for block, bound in self._path_rows(N, nvar):
+            blocks.append(block)
+            rhs.append(bound)
+        return sp.vstack(blocks, format="csr"), np.concatenate(rhs)
+
+    def _path_rows(self, N, nvar):
+        """Rows of the state bounds at samples ``1..N-1`` and of the slew rate (scaled,
+        hard: a sampled trajectory at rest or in steady motion meets them, and a slack
+        column shared by thousands of rows would slow the factorisation)."""
+        V, D = self.tracked, self.state_scale
+        nv, nz = V.size, V.size * N
+        k = np.arange(1, N)
+        for b, (cb, lo, hi) in enumerate(self.state_bounds):
+            coef = (cb * D)[V] / self.bound_scale(b)
+            rows = np.repeat(np.arange(N - 1), nv)
+            cols = ((k - 1)[:, None] * nv + np.arange(nv)[None, :]).ravel()
+            G = sp.csr_matrix((np.tile(coef, N - 1), (rows, cols)), shape=(N - 1, nvar))
+            r = self.bound_scale(b)
+            if np.isfinite(hi):
+                yield G, np.full(N - 1, hi / r)
+            if np.isfinite(lo):
+                yield -G, np.full(N - 1, -lo / r)
+        if self.slew_rate is not None:  # |w_{k+1} - w_k| <= slew / s
+            m = self.slew_rate / self.input_scale
+            j = np.arange(N - 1)
+            G = sp.csr_matrix((np.r_[np.full(N - 1, 1 / m), np.full(N - 1, -1 / m)],
+                               (np.r_[j, j], np.r_[nz + j + 1, nz + j])), shape=(N - 1, nvar))
+            yield G, np.ones(N - 1)
+            yield -G, np.ones(N - 1)
 
     # ------------------------------------------------------------------
     def discretize(self, dt):
@@ -490,6 +503,8 @@ class RestToRestLP:
                        cache=self._solvers, time_limit=time_limit)
         if out.status == "infeasible":
             what = "reach the final state" if exact else "keep the frictional velocity positive"
+            if self.state_bounds or self.slew_rate is not None:
+                what += " within the state bounds and slew rate"
             raise InfeasibleError(f"the sampled LP cannot {what} at t_f = {tf:.6g} s "
                                   f"with N = {N} ({out.message})")
         if out.status != "optimal":
