@@ -77,7 +77,6 @@ fig, ax = plt.subplots(figsize=(7, 3))
 for res, label in ((free, "minimum time"), (fuel, "minimum fuel, 1.5 t_min")):
     ax.step(res.time, np.r_[res.inputs_equivalent, res.inputs_equivalent[-1]], where="post",
             label=label)
-ax.axhline(ex.friction.coulomb, color="0.5", ls=":", lw=0.8)
 ax.set_xlabel("time (s)")
 ax.set_ylabel("input u (N)")
 ax.legend(fontsize="small")
@@ -91,10 +90,11 @@ assert fuel.success and used["minimum fuel"] < used["minimum time"]
 # 1. Tighten the limit to 1 mm. How much longer is the move?  *Solution:*
 #    design with `cf.deflection_limit(0, 1, 1e-3)` and compare `tf`; the
 #    check below must still pass.
-# 2. In the plot the fuel-optimal input sits at about 111 N for a while. Why
-#    111 N?  *Solution:* that is the Coulomb friction `f_c` (dotted line):
-#    while the body slides at constant speed the input only cancels friction;
-#    less would slow it down and more would cost fuel.
+# 2. Repeat the minimum-fuel design without friction (`friction=None`). What
+#    shape does the input take?  *Solution:* pulses at `+umax` and `-umax`
+#    with the input off in between (bang-off-bang, four pulses on this plant):
+#    fuel is spent only where it buys the most velocity change.  The check
+#    below counts the samples at `0` or `+-umax`.
 # 3. Replace `'fuel'` by `'peak'`. Why does the peak force fall below `umax`?
 #    *Solution:* with time to spare the smallest force that arrives in time is
 #    enough; the check below compares it with `umax`.
@@ -106,5 +106,10 @@ assert tighter.success and tighter.tf > limited.tf
 peak = cf.design_fixed_time(ex.sys, target, tf, umax=ex.umax, friction=ex.friction,
                             objective="peak")
 assert peak.success and np.abs(peak.inputs).max() < ex.umax
+frictionless = cf.design_fixed_time(ex.sys, target, tf, umax=ex.umax, objective="fuel")
+u = frictionless.inputs_equivalent
+on_or_off = np.isclose(np.abs(u), 0.0, atol=1.0) | np.isclose(np.abs(u), ex.umax, atol=1.0)
+assert frictionless.success and on_or_off.mean() > 0.9
+print(frictionless.pulses.table())
 print(f"1 mm limit: t_f = {tighter.tf:.5f} s; peak force at 1.5 t_min: "
       f"{np.abs(peak.inputs).max():.1f} N")
