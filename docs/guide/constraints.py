@@ -76,9 +76,9 @@ print(f"slew rate and gentle start: t_f = {custom.tf:.5f} s "
 #
 # {func}`ctrlfric.design_fixed_time` keeps every constraint of the design,
 # reaches the target exactly at a given `tf` and minimises `sum |u| dt`
-# (`'fuel'`), `max |u|` (`'peak'`) or `sum u^2 dt` (`'energy'`).  The
-# minimum-fuel input of a flexible plant with friction is again bang-off-bang
-# shaped, but it uses far less force than the minimum-time input:
+# (`'fuel'`), `max |u|` (`'peak'`) or `sum u^2 dt` (`'energy'`).  Each uses
+# much less of what it minimises than the minimum-time input (without
+# friction the minimum-fuel input is bang-off-bang: tutorial 7):
 
 # %%
 tf = 1.5 * free.tf
