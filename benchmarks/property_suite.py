@@ -6,7 +6,10 @@ Run: ``python benchmarks/property_suite.py --cases 300``.  Draws chains like
 references of ``tests/oracles.py`` and prints the counts: verified, unverified
 (returned with ``success=False``: honest, but no design), wrong successes,
 refusals (justified, or false when the reference LP solves the problem),
-crashes and seconds.  ``--show`` prints every case that is not verified,
+crashes and seconds.  The reference LP keeps the velocity (and any bound) in
+continuous time: a fine-grid check adds the points where its answer passes
+them.  A refusal whose reference LP hits ``--reference-seconds`` without an
+answer counts as undecided.  ``--show`` prints every case that is not verified,
 ``--progress`` one line per case.  Six-mass chains with 1000:1 mass and
 stiffness ratios are slow: a design that struggles may use its whole time
 limit (``design.max_seconds``, 60 s) and the references add dense LPs and a
@@ -34,6 +37,9 @@ def main():
     parser.add_argument("--progress", action="store_true", help="one line per case")
     parser.add_argument("--max-masses", type=int, default=6)
     parser.add_argument("--samples", type=int, nargs=2, default=(60, 400), metavar=("MIN", "MAX"))
+    parser.add_argument("--reference-seconds", type=float, default=60.0,
+                        help="time limit of each reference LP (a refusal whose reference "
+                             "neither finds nor rules out an input counts as undecided)")
     args = parser.parse_args()
     counts = Counter()
     seconds = []
@@ -49,8 +55,11 @@ def main():
         outcome, detail, res = classify(case)
         seconds.append(time.perf_counter() - t0)
         if outcome == "refused":
-            tf = refusal_is_false(case, rigid_time(case))
-            outcome = "false refusal" if tf is not None else "justified refusal"
+            tf = refusal_is_false(case, rigid_time(case), time_limit=args.reference_seconds)
+            if tf == "undecided":
+                outcome, tf = "refusal (reference undecided)", None
+            else:
+                outcome = "false refusal" if tf is not None else "justified refusal"
             if tf is not None and "fastest mode" in detail:
                 outcome = "false refusal (coarse)"  # the message names the N that resolves it
             if tf is not None:
@@ -72,10 +81,12 @@ def main():
     run()
     total = time.perf_counter() - started
     false = counts["false refusal"] + counts["false refusal (coarse)"]
+    undecided = counts["refusal (reference undecided)"]
     solvable = counts["verified"] + counts["unverified"] + false + counts["wrong"]
     print(f"cases {sum(counts.values())}  verified {counts['verified']}  "
           f"unverified {counts['unverified']}  wrong successes {counts['wrong']}  "
-          f"refusals {counts['justified refusal'] + false} (false {false}, "
+          f"refusals {counts['justified refusal'] + false + undecided} (false {false}, "
+          f"undecided {undecided}, "
           f"{100 * false / max(solvable, 1):.1f} % of solvable; of them "
           f"{counts['false refusal (coarse)']} at a sample interval above half the fastest "
           f"period, whose message names the N that resolves it)  "

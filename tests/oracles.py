@@ -114,7 +114,11 @@ def _fine_points(A, dt, floor=8):
     return int(min(512, max(floor, np.ceil(32 * w * dt / (2 * np.pi)))))
 
 
-def reference_feasible(case, tf, points=8, tol=1e-9, rounds=12, bounds=()):
+class Undecided(Exception):
+    """The reference LP hit its time limit: it neither found an input nor ruled one out."""
+
+
+def reference_feasible(case, tf, points=8, tol=1e-9, rounds=12, bounds=(), time_limit=None):
     """Does the dense LP at ``tf`` have an input that reaches the target?
 
     Constraints (positive direction, mirrored as ctrlfric does): final state
@@ -128,8 +132,12 @@ def reference_feasible(case, tf, points=8, tol=1e-9, rounds=12, bounds=()):
     (at most ``rounds`` times), so an input is returned only when it keeps the
     body moving forward in continuous time.  ``bounds``: ``(c, lower, upper)``
     on ``c . x`` (positive direction) held the same way, at the samples and
-    between them.  Returns the input or None.
+    between them.  Returns the input or None; raises :class:`Undecided` when
+    HiGHS stops at ``time_limit`` seconds.
     """
+    options = {"primal_feasibility_tolerance": tol}
+    if time_limit is not None:
+        options["time_limit"] = time_limit
     A, B = chain_matrices(case)
     n = len(case.masses)
     N = case.num_samples
@@ -165,7 +173,9 @@ def reference_feasible(case, tf, points=8, tol=1e-9, rounds=12, bounds=()):
                 for c, lo_, hi_ in bounds]
     if not outputs:
         res = linprog(np.zeros(N), A_eq=A_eq, b_eq=b_eq, bounds=box, method="highs",
-                      options={"primal_feasibility_tolerance": tol})
+                      options=options)
+        if res.status == 1:
+            raise Undecided
         return res.x if res.status == 0 else None
     if case.friction is not None:
         box[0] = (max(lo, case.static * (1 + 1e-6)), hi)
@@ -197,8 +207,9 @@ def reference_feasible(case, tf, points=8, tol=1e-9, rounds=12, bounds=()):
     flows = [_zoh(A, B, dt * f) for f in fracs]
     for _ in range(rounds):
         res = linprog(np.zeros(N), A_ub=np.array(rows), b_ub=np.array(rhs), A_eq=A_eq,
-                      b_eq=b_eq, bounds=box, method="highs",
-                      options={"primal_feasibility_tolerance": tol})
+                      b_eq=b_eq, bounds=box, method="highs", options=options)
+        if res.status == 1:
+            raise Undecided
         if res.status != 0:
             return None
         u = res.x
@@ -254,12 +265,20 @@ def check_success(case, res):
     return wrong
 
 
-def refusal_is_false(case, guess, probes=8):
-    """A refusal is false when the reference LP is feasible at some probed ``t_f``."""
+def refusal_is_false(case, guess, probes=8, time_limit=None):
+    """A refusal is false when the reference LP is feasible at some probed ``t_f``.
+
+    Returns that ``t_f``, None (infeasible at every probe), or ``'undecided'``
+    when a probe hit ``time_limit`` and none was feasible.
+    """
+    undecided = False
     for tf in guess * np.geomspace(1.0, 50.0, probes):
-        if reference_feasible(case, tf) is not None:
-            return float(tf)
-    return None
+        try:
+            if reference_feasible(case, tf, time_limit=time_limit) is not None:
+                return float(tf)
+        except Undecided:
+            undecided = True
+    return "undecided" if undecided else None
 
 
 def rigid_time(case):
