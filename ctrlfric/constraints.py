@@ -36,7 +36,7 @@ __all__ = ["StateBound", "SlewRate", "deflection_limit", "velocity_limit", "spli
 
 @dataclass(frozen=True)
 class StateBound:
-    """A bound on a linear combination of the states, ``lower <= c . x(t) <= upper``.
+    """A bound on a linear combination of the states: ``lower <= c x(t) <= upper``.
 
     Parameters
     ----------

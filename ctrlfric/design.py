@@ -77,6 +77,11 @@ def _check_size(lp, N):
 
 #: rounds of cuts (intersample velocity, breakaway) added and searched again
 MAX_CUT_ROUNDS = 8
+#: the exact LP is solved again by HiGHS (a vertex, exact to rounding) when its
+#: interior-point inputs, propagated, miss the target by more than this (scaled; the
+#: verification accepts 1e-6): a badly conditioned LP can meet its rows only to the
+#: solver tolerance, and the errors add up over the N steps
+RESOLVE_ABOVE = 1e-8
 #: the search gives up above this many times the manoeuvre's time scale
 TF_MAX_FACTOR = 100.0
 
@@ -418,11 +423,41 @@ def _lp(manoeuvre, augmentation, settings, user):
         state_bounds=rows, slew_rate=min(slews) if slews else None)
 
 
+def _vertex_solution(lp, solution, started):
+    """The exact LP by HiGHS, when it reaches the target more closely (and the LPs tried).
+
+    At the same ``t_f`` first; where HiGHS finds the target out of reach there
+    (the interior-point answer was only almost feasible), at ``t_f`` raised
+    by 1e-6, 1e-5, 1e-4 and 1e-3 relative, the bracket widening with it.
+    """
+    tries = 0
+    for rise in (0.0, 1e-6, 1e-5, 1e-4, 1e-3):
+        left = started + get("design.max_seconds") - _time.perf_counter()
+        if left <= 0:
+            break
+        tries += 1
+        try:
+            vertex = lp.solve(solution.tf * (1 + rise), solution.num_samples, exact=True,
+                              solver="highs", time_limit=left)
+        except InfeasibleError:
+            continue
+        except SolverError:
+            break
+        if lp.final_error(vertex) < lp.final_error(solution):
+            return vertex, tries
+        break
+    return solution, tries
+
+
 def _result(manoeuvre, augmentation, lp, search, settings, started, lp_solves, cut_rounds,
             constraints, objective, solver=None):
     """Equivalent input, verification and the :class:`DesignResult` of a search."""
     N = settings.num_samples
     solution = search.solution
+    if lp.final_error(solution) > RESOLVE_ABOVE and lp.solver != "highs":
+        solution, tries = _vertex_solution(lp, solution, started)
+        search.solution, search.tf = solution, solution.tf
+        lp_solves += tries
     stuck, arriving, u_eq = _equivalent_input(manoeuvre, lp, solution, N)
     design_seconds = _time.perf_counter() - started
     time = np.linspace(0.0, search.tf, N + 1)

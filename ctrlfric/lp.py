@@ -548,6 +548,16 @@ class RestToRestLP:
         return SampledSolution(tf=float(tf), num_samples=N, phi=phi, inputs=inputs,
                                states=states, solver_status=status, iterations=iterations)
 
+    def final_error(self, solution):
+        """Largest scaled error of the fixed final states when the solution's inputs are
+        propagated through the LP's discrete model (not its state variables)."""
+        tf, N = solution.tf, solution.num_samples
+        As, Bs, bias = self._scaled_model(tf, N)
+        z = propagate(As, Bs, bias, self.x0 / self.state_scale, solution.inputs /
+                      self.input_scale)
+        fixed = self.fixed_final
+        return float(np.max(np.abs(z[fixed, -1] - (self.xf / self.state_scale)[fixed])))
+
     def _value_derivative(self, lp, out, tf, N):
         """``dphi/dt_f`` of the reach LP from its marginals (envelope theorem).
 

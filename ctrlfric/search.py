@@ -99,8 +99,8 @@ class _Counter:
                                   f"{self.budget} LPs without converging; raise "
                                   "max_lp_solves or loosen tf_rtol")
         if self.deadline is not None and time.perf_counter() > self.deadline:
-            raise SolverError(f"the minimum-time search stopped at its time limit after "
-                              f"{self.count} LPs (ctrlfric.config 'design.max_seconds'); "
+            raise SolverError("the minimum-time search stopped at its time limit "
+                              "(ctrlfric.config 'design.max_seconds'); "
                               "the LP solver is struggling with this plant: try "
                               "solver='highs' or a different num_samples")
         self.count += 1

@@ -7,6 +7,7 @@ each design is checked with an own ZOH propagation and the solve_ivp simulator.
 
 import numpy as np
 import pytest
+from oracles import Case, check_success
 from scipy.linalg import expm
 
 import ctrlfric as cf
@@ -113,3 +114,22 @@ def test_cli_reports_infeasible_and_solver_failures_apart(capsys):
     code = main(["design", "--masses", "1", "1", "--springs", "1", "--umax", "-1",
                  "--distance", "1"])
     assert code == 2 and "error" in capsys.readouterr().err
+
+
+def test_an_almost_feasible_interior_point_answer_is_solved_again_as_a_vertex():
+    # a 5-mass desensitized chain of the large property profile: Clarabel's exact LP says
+    # "AlmostSolved", but its input, propagated, missed the target by 1.5e-5 (the
+    # verification failed); HiGHS finds t_f slightly out of reach and solves just above it
+    case = Case(masses=[15.848931924611133, 1.0000000690775552, 1.6032743848477322, 1.0,
+                        0.17876672593655338],
+                springs=[36575.42406474512, 37675.62359197049, 100.0, 8764.995660787114],
+                dampers=[0.0, 0.0, 0.0, 0.0], actuated=0, distance=-0.1884681516692893,
+                umax=2.547317545720395, static=1.69821169714693, coulomb=1.4737502146180614,
+                positive=False, desensitize="k", num_samples=395)
+    sys_ = case.sys()
+    res = cf.design_rest_to_rest(sys_, cf.rigid_translation(sys_, case.distance),
+                                 umax=case.umax, friction=case.friction,
+                                 num_samples=case.num_samples, desensitize="k")
+    assert res.success, res.message
+    assert "HiGHS" in res.solver_status
+    assert check_success(case, res) == []
