@@ -207,7 +207,8 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
         ``N`` inputs, ``t`` the sample times) make the search continue
         through cvxpy from the LP's minimum time (25 % steps, then bisection
         to ``tf_rtol``: 30 to 40 cvxpy solves, seconds instead of a tenth of
-        one); they hold at the samples only.
+        one); they hold at the samples only, where the verification
+        evaluates them on the independently propagated states.
 
     Returns
     -------
@@ -454,7 +455,9 @@ def _result(manoeuvre, augmentation, lp, search, settings, started, lp_solves, c
     """Equivalent input, verification and the :class:`DesignResult` of a search."""
     N = settings.num_samples
     solution = search.solution
-    if lp.final_error(solution) > RESOLVE_ABOVE and lp.solver != "highs":
+    fast_path = objective == "time" and not any(callable(c) for c in constraints)
+    if fast_path and lp.solver != "highs" and lp.final_error(solution) > RESOLVE_ABOVE:
+        # (the cvxpy problems of callables and objectives are not the LP: left as solved)
         solution, tries = _vertex_solution(lp, solution, started)
         search.solution, search.tf = solution, solution.tf
         lp_solves += tries
@@ -463,9 +466,8 @@ def _result(manoeuvre, augmentation, lp, search, settings, started, lp_solves, c
     time = np.linspace(0.0, search.tf, N + 1)
     nx = manoeuvre.plant.nstates
     checked = _time.perf_counter()
-    checkable = [c for c in constraints if isinstance(c, StateBound | SlewRate)]
     verification = verify_input(manoeuvre, time, manoeuvre.mirror(solution.inputs),
-                                manoeuvre.mirror(u_eq), stuck=stuck, constraints=checkable)
+                                manoeuvre.mirror(u_eq), stuck=stuck, constraints=constraints)
     certified = objective == "time" and bool(
         search.tf - search.lower <= 1.01 * settings.tf_rtol * search.tf)
     return DesignResult(

@@ -19,6 +19,7 @@ same checks of the stick-slip simulation with the thresholds of
 
 from dataclasses import dataclass
 
+import cvxpy as cp
 import numpy as np
 from scipy.linalg import expm
 
@@ -304,6 +305,21 @@ def _constraint_checks(manoeuvre, time, inputs, applied, states, constraints, li
     return checks
 
 
+def _callable_checks(manoeuvre, time, inputs, states, callables, limits):
+    """The user's cvxpy constraints evaluated on the propagated trajectory."""
+    if not callables:
+        return []
+    checks = []
+    for f in callables:
+        for con in f(cp.Constant(states), cp.Constant(np.asarray(inputs, float)),
+                     np.asarray(time, float)):
+            residual = np.max(np.atleast_1d(con.violation()))
+            size = max(float(np.max(np.abs(np.atleast_1d(arg.value)))) for arg in con.args)
+            checks.append((f"constraint {getattr(f, '__name__', 'callable')}",
+                           float(residual) / max(size, 1e-300), limits["constraint_rtol"]))
+    return checks
+
+
 def verify_input(manoeuvre, time, raw_inputs, equivalent_inputs, *, stuck=None,
                  linear_rtol=None, position_rtol=None, energy_rtol=None, constraints=()):
     """Verify a sampled input of a manoeuvre.
@@ -319,11 +335,14 @@ def verify_input(manoeuvre, time, raw_inputs, equivalent_inputs, *, stuck=None,
         Intervals on which the design holds the body by static friction.
     linear_rtol, position_rtol, energy_rtol : float, optional
         Acceptance thresholds replacing those of :func:`acceptance_thresholds`.
-    constraints : sequence of StateBound or SlewRate, optional
+    constraints : sequence of StateBound, SlewRate or callable, optional
         The user's constraints, checked on the ZOH propagation of the LP
         input at the samples and between them (state bounds, to ``1e-6`` of
-        the bound's scale) and on the applied input (slew rates, to
-        ``1e-9 max|u|``).
+        the bound's scale), on the applied input (slew rates, to
+        ``1e-9 max|u|``), and for callables ``f(x, u, t)`` by evaluating
+        their cvxpy constraints on the propagated states and the LP input
+        at the samples (violation within ``1e-6`` of the largest value in
+        the constraint).
 
     Returns
     -------
@@ -394,8 +413,10 @@ def verify_input(manoeuvre, time, raw_inputs, equivalent_inputs, *, stuck=None,
             ("negative velocity between samples", -min(between, 0.0), limits["velocity_rtol"]),
         ]
     checks += nonlinear[1:]
-    user = _constraint_checks(m, time, raw_inputs, equivalent_inputs, states, constraints,
-                              limits)
+    user = _constraint_checks(m, time, raw_inputs, equivalent_inputs, states,
+                              [c for c in constraints if not callable(c)], limits)
+    user += _callable_checks(m, time, raw_inputs, states,
+                             [c for c in constraints if callable(c)], limits)
     checks += user
     return _record(checks, limits, stiction, linear_error=linear_error,
                    bounds_violation=violation,

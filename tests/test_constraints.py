@@ -107,6 +107,12 @@ def test_cvxpy_callable_at_the_samples():
     assert res.tf > base.tf
     early = res.time[:-1] < res.tf / 2
     assert np.abs(res.inputs[early]).max() <= cap * (1 + 1e-6)
+    assert not any("first_half_gentle" in f for f in res.verification.failures)
+    # the verification evaluates the callable itself: the unconstrained input fails it
+    check = cf.verify.verify_input(base.manoeuvre, base.time, base.inputs,
+                                   base.inputs_equivalent, constraints=[first_half_gentle])
+    assert not check.passed
+    assert any(f.startswith("constraint first_half_gentle") for f in check.failures)
     # the bracket is tight: slightly faster, the capped problem has no solution
     assert res.tf - res.tf_lower <= 2e-7 * res.tf
     with pytest.raises(cf.InfeasibleError):
