@@ -79,9 +79,10 @@ def _check_size(lp, N):
 MAX_CUT_ROUNDS = 8
 #: the exact LP is solved again by HiGHS (a vertex, exact to rounding) when its
 #: interior-point inputs, propagated, miss the target by more than this (scaled; the
-#: verification accepts 1e-6): a badly conditioned LP can meet its rows only to the
-#: solver tolerance, and the errors add up over the N steps
-RESOLVE_ABOVE = 1e-8
+#: verification accepts 1e-6, the paper's designs measure up to 3e-7): a badly
+#: conditioned LP can meet its rows only to the solver tolerance, and the errors add up
+#: over the N steps
+RESOLVE_ABOVE = 5e-7
 #: the search gives up above this many times the manoeuvre's time scale
 TF_MAX_FACTOR = 100.0
 
