@@ -75,7 +75,7 @@ def _check_size(lp, N):
                             f"'design.max_lp_bytes'); use num_samples <= {most}")
 
 
-#: rounds of cuts (intersample velocity, breakaway) added and searched again
+#: rounds of cuts (intersample velocity, breakaway, state bounds) added and searched again
 MAX_CUT_ROUNDS = 8
 #: the exact LP is solved again by HiGHS (a vertex, exact to rounding) when its
 #: interior-point inputs, propagated, miss the target by more than this (scaled; the
