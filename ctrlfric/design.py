@@ -21,7 +21,13 @@ from .constraints import SlewRate, StateBound, split_constraints
 from .convex import OBJECTIVES, convex_minimum_time, solve_convex
 from .equivalent import equivalent_control, stuck_intervals
 from .exceptions import CtrlfricError, InfeasibleError, SamplingWarning, SolverError
-from .intersample import fastest_period, find_bound_cuts, find_cuts
+from .intersample import (
+    IntersampleGrid,
+    fastest_period,
+    find_bound_cuts,
+    find_cuts,
+    points_per_interval,
+)
 from .lp import RestToRestLP
 from .lpsolvers import SOLVERS
 from .manoeuvre import Manoeuvre, rigid_translation
@@ -542,7 +548,15 @@ def _equivalent_input(manoeuvre, lp, solution, N):
     tolerance = get("equivalent.stuck_tolerance") * manoeuvre.length / manoeuvre.time_scale
     stuck, arriving = stuck_intervals(solution.states[plant.velocity_index],
                                       lp.velocity_floor, tolerance)
-    spring = plant.applied_force(solution.states[:plant.nstates], 0.0)
+    x = solution.states[:plant.nstates]
+    spring = plant.applied_force(x, 0.0)
+    # the spring force between the samples too (the LP's body only creeps there)
+    dt = solution.tf / N
+    grid = IntersampleGrid(plant.A, plant.B, row=plant.A[plant.velocity_index] /
+                           plant.input_gain)
+    inner = grid.velocities(x, solution.inputs, friction.coulomb, dt,
+                            points_per_interval(dt, grid.period))
     u_eq = equivalent_control(solution.inputs, stuck, friction.static, friction.coulomb,
-                              spring_force=spring, hold_margin=get("equivalent.hold_margin"))
+                              spring_force=spring, hold_margin=get("equivalent.hold_margin"),
+                              spring_peak=np.abs(inner).max(axis=0))
     return stuck, arriving, u_eq

@@ -41,7 +41,7 @@ def stuck_intervals(frictional_velocity, velocity_floor, tolerance):
 
 
 def equivalent_control(inputs, stuck, static, coulomb, arriving=None, spring_force=None,
-                       hold_margin=1e-3):
+                       hold_margin=1e-3, spring_peak=None):
     """Equivalent input of Eq. (15) for the positive-direction problem.
 
     While the body is stuck Coulomb friction does not act, so it is removed
@@ -75,6 +75,10 @@ def equivalent_control(inputs, stuck, static, coulomb, arriving=None, spring_for
         switching off near the bound lets the body move (Section 3).
     hold_margin : float, optional
         Relative margin of that test (default 1e-3).
+    spring_peak : ndarray, shape (N,), optional
+        Largest ``|spring_force|`` within each interval (between the samples
+        too); when given, the margin test uses it: the spring force may pass
+        ``f_s`` between two samples where it is held at both.
 
     Returns
     -------
@@ -93,7 +97,10 @@ def equivalent_control(inputs, stuck, static, coulomb, arriving=None, spring_for
     in_band = stuck & (np.abs(u) < static)
     if spring_force is not None:
         f = np.abs(np.asarray(spring_force, dtype=float))
-        in_band &= np.maximum(f[:-1], f[1:]) <= (1.0 - hold_margin) * static
+        peak = np.maximum(f[:-1], f[1:])
+        if spring_peak is not None:
+            peak = np.maximum(peak, np.abs(np.asarray(spring_peak, dtype=float)))
+        in_band &= peak <= (1.0 - hold_margin) * static
     u[in_band] = 0.0
     if arriving is not None:
         arriving = np.asarray(arriving, dtype=bool) & ~stuck
