@@ -245,17 +245,33 @@ class _IvpFlow:
         def event(t, y):
             return m.monitor(mode, y, u)
 
+        def extremum(t, y):  # the monitor's rate: zero where it may touch zero and recover
+            return m.rate(mode, y, u)
+
         event.terminal = True
         event.direction = -1
         atol = self.atol * max(float(np.max(np.abs(x))), 1.0)
         sol = solve_ivp(lambda t, y: A @ y + b, (0.0, duration), x, method="DOP853",
-                        rtol=self.rtol, atol=atol, events=event if detect else None,
-                        max_step=substep, dense_output=False)
+                        rtol=self.rtol, atol=atol,
+                        events=[event, extremum] if detect else None,
+                        max_step=substep, dense_output=detect)
         ts, xs = list(sol.t[1:]), list(sol.y.T[1:])
-        if detect and sol.status == 1 and sol.t_events[0].size and sol.t_events[0][0] > 0:
-            te = float(sol.t_events[0][0])
-            xe = sol.y_events[0][0]
-            return te, xe, ts, xs
+        if not detect:
+            return None, sol.y[:, -1], ts, xs
+        # an extremum below zero: the monitor crossed zero before it, within one step
+        end = float(sol.t_events[0][0]) if sol.status == 1 and sol.t_events[0].size else None
+        start = 0.0
+        for tx in sol.t_events[1]:
+            if end is not None and tx >= end:
+                break
+            if tx > 0 and m.monitor(mode, sol.sol(tx), u) < 0:
+                f = lambda t: m.monitor(mode, sol.sol(t), u)  # noqa: E731
+                te = brentq(f, start, tx, xtol=1e-15) if f(start) > 0 else start
+                keep = [i for i, t in enumerate(ts) if t < te]
+                return te, sol.sol(te), [ts[i] for i in keep], [xs[i] for i in keep]
+            start = float(tx)
+        if end is not None and end > 0:
+            return end, sol.y_events[0][0], ts, xs
         return None, sol.y[:, -1], ts, xs
 
 

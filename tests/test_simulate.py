@@ -117,3 +117,41 @@ def test_initial_state_under_both_names_is_a_type_error():
     np.testing.assert_array_equal(a.final_state, b.final_state)
     with pytest.raises(TypeError, match="not both"):
         cf.simulate_friction(sys, t, [1.0], None, [0.0, 1.0], x0=[0.0, 2.0])
+
+
+def test_a_breakaway_that_the_force_barely_reaches_is_found_by_both_simulators():
+    # a 6-mass positive desensitized design of the large property profile: held at
+    # t = 0.150387 s, the force on the body rises to f_s (exceeding it by 3e-6 N) at
+    # t = 0.155737 s.  solve_ivp's sign test missed this crossing inside one step and
+    # called the design wrong; the stuck dynamics integrated here by the test's own
+    # matrix exponential cross f_s there, and both simulators now break away there.
+    from scipy.linalg import expm
+
+    data = np.load(__file__.replace("test_simulate.py", "data/missed_breakaway.npz"))
+    sys = cf.mass_spring_chain(
+        [1.0000000000220182, 10.01106495492851, 0.48716322770205284, 1.0, 1.0, 1.0],
+        [31622.776601683792, 31622.776601683792, 16523.607780688006, 128421.4829088213, 100.0],
+        [6.258017335506627, 0.10000230261160267, 1.0, 0.07487761180648224,
+         2.9429393442471774], actuated=1)
+    fr = cf.Friction(0.14087674361119598, 0.11739728634266333)
+    exact = cf.simulate_friction(sys, data["time"], data["u"], fr)
+    ivp = cf.simulate_friction(sys, data["time"], data["u"], fr, method="ivp")
+    assert [k for _, k in exact.events] == [k for _, k in ivp.events]
+    np.testing.assert_allclose([t for t, _ in exact.events], [t for t, _ in ivp.events],
+                               atol=1e-8)
+    np.testing.assert_allclose(exact.final_state, ivp.final_state, rtol=0, atol=1e-9)
+    # the test's own stuck dynamics from the stick before the disputed breakaway
+    (t_stick, kind), (t_break, _) = exact.events[8], exact.events[9]
+    assert kind == "stick" and 0.1503 < t_stick < 0.1505
+    i = int(np.argmin(np.abs(exact.time - t_stick)))
+    A = np.asarray(sys.A).copy()
+    vel = 7  # v2, the pushed mass
+    gain = float(np.asarray(sys.B)[vel, 0])
+    force_row = A[vel] / gain
+    A[vel] = 0.0
+    step = expm(A * 1e-6)
+    x, t = exact.states[:, i].copy(), exact.time[i]
+    while abs(force_row @ x + data["u"][np.searchsorted(data["time"], t, "right") - 1]) \
+            < fr.static and t < t_stick + 0.02:
+        x, t = step @ x, t + 1e-6
+    assert t == pytest.approx(t_break, abs=2e-6)
