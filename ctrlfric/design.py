@@ -283,20 +283,15 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     >>> round(res.tf, 2), len(res.switch_times)
     (4.22, 3)
     """
-    final_state = keyword_alias(final_state, xf, "final_state", "xf")
-    initial_state = keyword_alias(initial_state, x0, "initial_state", "x0", default=0)
     started = _time.perf_counter()
-    manoeuvre = Manoeuvre(sys, final_state, initial_state, umax=umax, umin=umin,
-                          friction=friction, positive=positive)
+    manoeuvre = Manoeuvre(sys, keyword_alias(final_state, xf, "final_state", "xf"),
+                          keyword_alias(initial_state, x0, "initial_state", "x0", default=0),
+                          umax=umax, umin=umin, friction=friction, positive=positive)
     settings = _Settings.read(num_samples, tf_rtol, velocity_epsilon, breakaway_margin,
                               solver, max_lp_solves)
-    N = settings.num_samples
-    augmentation = augmentation_for(manoeuvre, parameter_names(desensitize), robust,
-                                    sensitivity_order=sensitivity_order,
-                                    eliminate_rigid_body=eliminate_rigid_body)
-    user, callables = _user_constraints(manoeuvre, constraints)
-    lp = _lp(manoeuvre, augmentation, settings, user)
-    _check_size(lp, N)
+    augmentation, lp, user, callables = _problem(manoeuvre, settings, desensitize, robust,
+                                                 sensitivity_order, eliminate_rigid_body,
+                                                 constraints)
     search, lp_solves, cut_rounds = _search(lp, manoeuvre, settings, started, callables)
     return _result(manoeuvre, augmentation, lp, search, settings, started, lp_solves,
                    cut_rounds, user + callables, "time")
@@ -366,11 +361,10 @@ def design_fixed_time(sys, final_state=None, tf=None, initial_state=0, *, umax, 
     >>> res.success, [round(float(t), 2) for t in res.switch_times]  # bang-off-bang
     (True, [0.38, 2.62])
     """
-    final_state = keyword_alias(final_state, xf, "final_state", "xf")
-    initial_state = keyword_alias(initial_state, x0, "initial_state", "x0", default=0)
     started = _time.perf_counter()
-    manoeuvre = Manoeuvre(sys, final_state, initial_state, umax=umax, umin=umin,
-                          friction=friction, positive=positive)
+    manoeuvre = Manoeuvre(sys, keyword_alias(final_state, xf, "final_state", "xf"),
+                          keyword_alias(initial_state, x0, "initial_state", "x0", default=0),
+                          umax=umax, umin=umin, friction=friction, positive=positive)
     if objective not in OBJECTIVES:
         raise CtrlfricError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
     if tf is None:
@@ -379,25 +373,37 @@ def design_fixed_time(sys, final_state=None, tf=None, initial_state=0, *, umax, 
     settings = _Settings.read(num_samples, None, velocity_epsilon, breakaway_margin, None,
                               None)
     N = settings.num_samples
-    augmentation = augmentation_for(manoeuvre, parameter_names(desensitize), None,
-                                    sensitivity_order=sensitivity_order,
-                                    eliminate_rigid_body=eliminate_rigid_body)
-    user, callables = _user_constraints(manoeuvre, constraints)
-    lp = _lp(manoeuvre, augmentation, settings, user)
-    _check_size(lp, N)
-    stuck_tolerance = get("equivalent.stuck_tolerance") * manoeuvre.length / \
-        manoeuvre.time_scale
+    augmentation, lp, user, callables = _problem(manoeuvre, settings, desensitize, None,
+                                                 sensitivity_order, eliminate_rigid_body,
+                                                 constraints)
 
     def solve(*_):
         sol = solve_convex(lp, tf, N, manoeuvre, callables, objective=objective, solver=solver)
         return MinimumTimeSearch(tf=tf, lower=np.nan, solution=sol, lp_solves=1,
                                  history=[(N, tf, 1.0)])
 
-    search, solves, rounds = _with_cuts(lp, N, stuck_tolerance, solve, solve,
+    search, solves, rounds = _with_cuts(lp, N, _stuck_tolerance(manoeuvre), solve, solve,
                                         settings.max_lp_solves)
     _sampling_check(manoeuvre.plant, tf, N)
     return _result(manoeuvre, augmentation, lp, search, settings, started, solves, rounds,
                    user + callables, objective, solver=f"cvxpy:{solver or 'CLARABEL'}")
+
+
+def _problem(manoeuvre, settings, desensitize, robust, sensitivity_order, eliminate_rigid_body,
+             constraints):
+    """The augmentation, the LP (checked for size) and the user's constraints of a design."""
+    augmentation = augmentation_for(manoeuvre, parameter_names(desensitize), robust,
+                                    sensitivity_order=sensitivity_order,
+                                    eliminate_rigid_body=eliminate_rigid_body)
+    user, callables = _user_constraints(manoeuvre, constraints)
+    lp = _lp(manoeuvre, augmentation, settings, user)
+    _check_size(lp, settings.num_samples)
+    return augmentation, lp, user, callables
+
+
+def _stuck_tolerance(manoeuvre):
+    """Velocity above the floor below which the body counts as stuck (physical units)."""
+    return get("equivalent.stuck_tolerance") * manoeuvre.length / manoeuvre.time_scale
 
 
 def _user_constraints(manoeuvre, constraints):
@@ -493,7 +499,7 @@ def _search(lp, manoeuvre, settings, started, callables=()):
     """The minimum-time search with cuts (then with the cvxpy callables); refusals
     name a too-coarse sampling."""
     T, N = manoeuvre.time_scale, settings.num_samples
-    stuck_tolerance = get("equivalent.stuck_tolerance") * manoeuvre.length / T
+    stuck_tolerance = _stuck_tolerance(manoeuvre)
     budget, tf_max = settings.max_lp_solves, TF_MAX_FACTOR * T
     deadline = started + get("design.max_seconds")
     rtol = settings.tf_rtol
@@ -545,9 +551,8 @@ def _equivalent_input(manoeuvre, lp, solution, N):
         none = np.zeros(N, dtype=bool)
         return none, none.copy(), solution.inputs.copy()
     plant, friction = manoeuvre.plant, manoeuvre.friction
-    tolerance = get("equivalent.stuck_tolerance") * manoeuvre.length / manoeuvre.time_scale
     stuck, arriving = stuck_intervals(solution.states[plant.velocity_index],
-                                      lp.velocity_floor, tolerance)
+                                      lp.velocity_floor, _stuck_tolerance(manoeuvre))
     x = solution.states[:plant.nstates]
     spring = plant.applied_force(x, 0.0)
     # the spring force between the samples too (the LP's body only creeps there)

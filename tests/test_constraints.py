@@ -90,6 +90,10 @@ def test_a_violated_constraint_fails_verification(free):
                                    constraints=[stretch])
     assert not check.passed and check.constraint_violation > 1e-3
     assert any("deflection x2 - x1" in f for f in check.failures)
+    slew = cf.verify.verify_input(free.manoeuvre, free.time, free.inputs,
+                                  free.inputs_equivalent, stuck=free.stuck,
+                                  constraints=[cf.SlewRate(400.0)])
+    assert not slew.passed and any(f.startswith("slew rate 400 N") for f in slew.failures)
 
 
 def test_cvxpy_callable_at_the_samples():
