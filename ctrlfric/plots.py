@@ -79,6 +79,15 @@ def design_plot(result, *, nonlinear=True, title=None, ax=None, figsize=(7, 7)):
     control.ControlPlot
         ``lines[0, 0]``: LP input, equivalent input; ``lines[1, 0]`` and
         ``lines[2, 0]``: one LP trace per mass (then the simulated ones).
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> res = cf.design_rest_to_rest(cf.mass_spring_chain([1, 1], 1.0), [1, 1, 0, 0],
+    ...                              umax=1, num_samples=40)
+    >>> cplt = design_plot(res, nonlinear=False, title="floating oscillator")
+    >>> [len(lines) for lines in cplt.lines[:, 0]]  # 2 inputs, 2 displacements, 2 velocities
+    [2, 2, 2]
     """
     fig, axes, new = _axes(ax, (3, 1), figsize)
     t = result.time
@@ -124,6 +133,13 @@ def pulse_sequence_plot(sequence, *, ax=None, **kwargs):
     -------
     control.ControlPlot
         One line: the amplitudes held from each breakpoint.
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> line = pulse_sequence_plot(cf.PulseSequence([0, 1, 3], [2.0, -1.0])).lines[0, 0][0]
+    >>> line.get_ydata().tolist()
+    [2.0, -1.0, -1.0]
     """
     fig, axes, _ = _axes(ax, (1, 1), (6, 3))
     a = axes[0, 0]
@@ -145,6 +161,14 @@ def refined_plot(refined, *, ax=None):
     -------
     control.ControlPlot
         Two lines: the sampled equivalent input, the refined sequence.
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> res = cf.design_rest_to_rest(cf.mass_spring_chain([1, 1], 1.0), [1, 1, 0, 0],
+    ...                              umax=1, num_samples=40)
+    >>> refined_plot(res.refine()).lines[0, 0][1].get_label()[:7]
+    'refined'
     """
     fig, axes, _ = _axes(ax, (1, 1), (6, 3))
     a = axes[0, 0]
