@@ -117,3 +117,11 @@ def test_actuated_is_the_same_zero_based_index_as_the_api(capsys):
     res = cf.design_rest_to_rest(sys_, [1, 1, 0, 0], umax=1, num_samples=80)
     assert json.loads(out)["tf"] == pytest.approx(res.tf, rel=1e-9)
     assert run(args + ["--actuated", "2"], capsys)[0] == 2  # two masses: indices 0 and 1
+
+
+def test_a_closed_pipe_is_not_a_traceback():
+    # the reader ('true') exits before the design is printed: every write hits a closed pipe
+    proc = subprocess.run(f"{sys.executable} -m ctrlfric design --masses 1 1 --springs 1 "
+                          "--umax 1 --distance 1 --samples 60 | true", shell=True,
+                          capture_output=True, text=True, timeout=120)
+    assert proc.stderr == ""
