@@ -555,13 +555,15 @@ def _equivalent_input(manoeuvre, lp, solution, N):
                                       lp.velocity_floor, _stuck_tolerance(manoeuvre))
     x = solution.states[:plant.nstates]
     spring = plant.applied_force(x, 0.0)
-    # the spring force between the samples too (the LP's body only creeps there)
-    dt = solution.tf / N
-    grid = IntersampleGrid(plant.A, plant.B, row=plant.A[plant.velocity_index] /
-                           plant.input_gain)
-    inner = grid.velocities(x, solution.inputs, friction.coulomb, dt,
-                            points_per_interval(dt, grid.period))
+    peak = None
+    if stuck.any():  # the spring force between the samples too (the LP's body only creeps)
+        dt = solution.tf / N
+        grid = IntersampleGrid(plant.A, plant.B, row=plant.A[plant.velocity_index] /
+                               plant.input_gain)
+        inner = grid.velocities(x, solution.inputs, friction.coulomb, dt,
+                                points_per_interval(dt, grid.period))
+        peak = np.abs(inner).max(axis=0)
     u_eq = equivalent_control(solution.inputs, stuck, friction.static, friction.coulomb,
                               spring_force=spring, hold_margin=get("equivalent.hold_margin"),
-                              spring_peak=np.abs(inner).max(axis=0))
+                              spring_peak=peak)
     return stuck, arriving, u_eq
