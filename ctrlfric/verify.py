@@ -24,6 +24,7 @@ import numpy as np
 from scipy.linalg import expm
 
 from .config import get
+from .constraints import split_constraints
 from .intersample import fastest_period, points_per_interval
 from .manoeuvre import backward_travel
 from .simulate import FrictionResponseData, simulate_friction
@@ -278,23 +279,22 @@ def _record(checks, limits, stiction, **figures):
                         stiction=stiction, **figures)
 
 
-def _constraint_checks(manoeuvre, time, inputs, applied, states, constraints, limits):
+def _constraint_checks(manoeuvre, time, inputs, applied, states, bounds, slews, limits):
     """Largest relative violation of the user's state bounds and slew rates."""
-    if not constraints:
-        return []
     m, plant = manoeuvre, manoeuvre.plant
+    checks = []
+    for slew in slews:  # on the input that is applied
+        step = np.abs(np.diff(np.asarray(applied, float)))
+        excess = float(max(0.0, step.max() - slew.max_change)) if step.size else 0.0
+        checks.append((f"slew rate {slew.max_change:g} N", excess / m.input_span,
+                       limits["bounds_rtol"]))
+    if not bounds:
+        return checks
     tf = float(time[-1] - time[0])
     dts = np.diff(np.asarray(time, float))
     points = 4 * points_per_interval(float(dts.max()), fastest_period(plant.A))
     scale = m.state_scale(tf)
-    checks = []
-    for bound in constraints:
-        if hasattr(bound, "max_change"):  # a SlewRate, on the input that is applied
-            step = np.abs(np.diff(np.asarray(applied, float)))
-            excess = float(max(0.0, step.max() - bound.max_change)) if step.size else 0.0
-            checks.append((f"slew rate {bound.max_change:g} N", excess / m.input_span,
-                           limits["bounds_rtol"]))
-            continue
+    for bound in bounds:
         c = bound.vector(m.sys.state_labels)
         y = np.r_[c @ states, intersample_velocity(
             plant, time, inputs, states, bias=m.direction * m.coulomb, points=points,
@@ -413,10 +413,10 @@ def verify_input(manoeuvre, time, raw_inputs, equivalent_inputs, *, stuck=None,
             ("negative velocity between samples", -min(between, 0.0), limits["velocity_rtol"]),
         ]
     checks += nonlinear[1:]
-    user = _constraint_checks(m, time, raw_inputs, equivalent_inputs, states,
-                              [c for c in constraints if not callable(c)], limits)
-    user += _callable_checks(m, time, raw_inputs, states,
-                             [c for c in constraints if callable(c)], limits)
+    bounds, slews, callables = split_constraints(constraints)
+    user = _constraint_checks(m, time, raw_inputs, equivalent_inputs, states, bounds, slews,
+                              limits)
+    user += _callable_checks(m, time, raw_inputs, states, callables, limits)
     checks += user
     return _record(checks, limits, stiction, linear_error=linear_error,
                    bounds_violation=violation,
