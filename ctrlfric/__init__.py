@@ -5,6 +5,8 @@ systems with friction: linear programming approach" (Optimal Control
 Applications and Methods, 2004).
 """
 
+from importlib.metadata import version as _version
+
 from . import config, paper, plant, plots
 from .baseline import rigid_body_pulse
 from .chain import MassSpringChain, mass_spring_chain
@@ -26,6 +28,7 @@ from .friction import Friction
 from .manoeuvre import Manoeuvre
 from .plots import residual_energy_plot
 from .pulses import PulseSequence
+from .quantize import QuantizedInput
 from .refine import RefinedDesign, refine
 from .result import DesignResult
 from .robust import RangeRobustness
@@ -35,7 +38,7 @@ from .sweep import residual_energy_sweep
 from .switching import SwitchingMap, classify_region, switching_map
 from .tradeoff import RobustTradeoff, robust_tradeoff
 
-__version__ = "0.1.0"
+__version__ = _version("ctrlfric")
 
 __all__ = [
     "MassSpringChain", "mass_spring_chain", "Friction",
@@ -43,7 +46,7 @@ __all__ = [
     "design_fixed_time", "StateBound", "SlewRate", "deflection_limit", "velocity_limit",
     "equivalent_control", "stuck_intervals",
     "simulate_friction", "FrictionResponseData", "residual_energy",
-    "PulseSequence", "rigid_body_pulse", "refine", "RefinedDesign",
+    "PulseSequence", "QuantizedInput", "rigid_body_pulse", "refine", "RefinedDesign",
     "compare_pulse_designs", "PulseComparison", "switching_map", "SwitchingMap",
     "classify_region", "augment_sensitivity", "SensitivityModel",
     "residual_energy_sweep", "residual_energy_plot", "RangeRobustness",

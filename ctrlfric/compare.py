@@ -7,9 +7,11 @@ import numpy as np
 from .baseline import rigid_body_pulse
 from .design import design_rest_to_rest, rigid_translation
 from .energy import residual_energy
+from .export import Tabular
 from .paper import two_mass_example
 from .plant import chain_from_statespace
 from .plots import pulse_comparison_plot
+from .progress import progress_bar
 from .pulses import PulseSequence
 from .refine import refine
 from .simulate import simulate_friction
@@ -18,7 +20,7 @@ __all__ = ["compare_pulse_designs", "PulseComparison"]
 
 
 @dataclass
-class PulseComparison:
+class PulseComparison(Tabular):
     """Three pulse inputs on the nominal plant and with a stiffness error.
 
     Attributes
@@ -73,12 +75,25 @@ class PulseComparison:
                              f"{self.final_position_error[i, j]:>11.3e}")
         return "\n".join(lines)
 
+    def columns(self):
+        """Columns of :meth:`rows`."""
+        return ["input", "plant", "stiffness factor", "t_end [s]", "residual energy [J]",
+                "vibration p-p [m]", "position error [m]"]
+
+    def rows(self):
+        """One row per input and plant (:meth:`to_csv`, :meth:`to_pandas`)."""
+        return [[name, label, float(factor), float(self.inputs[i].tf),
+                 float(self.residual_energy[i, j]), float(self.residual_vibration[i, j]),
+                 float(self.final_position_error[i, j])]
+                for i, name in enumerate(self.names)
+                for j, (label, factor) in enumerate(self.plants)]
+
     def plot(self, ax=None):
         """Figure 16 (:func:`ctrlfric.plots.pulse_comparison_plot`)."""
         return pulse_comparison_plot(self, ax=ax)
 
 def compare_pulse_designs(example=None, distance=0.001, stiffness_error=0.2, *,
-                          num_samples=None, refined=False):
+                          num_samples=None, refined=False, progress=None):
     """Rigid-body pulse vs LP positive pulses vs desensitized pulses (Figure 16).
 
     Parameters
@@ -95,6 +110,9 @@ def compare_pulse_designs(example=None, distance=0.001, stiffness_error=0.2, *,
     refined : bool
         Use the exactly refined pulse widths (:func:`ctrlfric.refine`) for the
         LP designs instead of the sampled equivalent inputs.
+    progress : bool or None
+        Progress bar over the two designs and six simulations
+        (:mod:`ctrlfric.progress`): None on a terminal or in a notebook.
 
     Returns
     -------
@@ -120,9 +138,13 @@ def compare_pulse_designs(example=None, distance=0.001, stiffness_error=0.2, *,
     chain = chain_from_statespace(sys)
     target = rigid_translation(sys, distance)
     rigid = rigid_body_pulse(distance, float(chain.masses.sum()), ex.friction.coulomb, ex.umax)
-    designs = [design_rest_to_rest(sys, target, umax=ex.umax, friction=ex.friction,
-                                   positive=True, num_samples=num_samples, desensitize=des)
-               for des in (None, "k")]
+    bar = progress_bar(2 + 6, "pulse comparison", progress)
+    designs = []
+    for des in (None, "k"):
+        designs.append(design_rest_to_rest(sys, target, umax=ex.umax, friction=ex.friction,
+                                           positive=True, num_samples=num_samples,
+                                           desensitize=des))
+        bar.update(1)
     if refined:
         lp_inputs = [refine(d).pulses for d in designs]
     else:  # the sampled equivalent inputs themselves
@@ -150,7 +172,9 @@ def compare_pulse_designs(example=None, distance=0.001, stiffness_error=0.2, *,
             vibration[i, j] = float(np.ptp(defl)) if defl.size else 0.0
             pos_err[i, j] = float(np.max(np.abs(sim.final_state[:chain.nmasses] - distance)))
             row.append(sim)
+            bar.update(1)
         responses.append(row)
+    bar.close()
     return PulseComparison(names=names, inputs=inputs, plants=plants, residual_energy=energy,
                            residual_vibration=vibration, final_position_error=pos_err,
                            responses=responses, horizon=horizon, distance=distance,

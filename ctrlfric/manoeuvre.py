@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import control as ct
 import numpy as np
 
-from .exceptions import CtrlfricError, ModelError
+from .exceptions import CtrlfricError, InfeasibleError, ModelError
 from .friction import Friction
 from .plant import FrictionalPlant, frictional_plant
 from .validation import finite_scalar, flag, state_vector
@@ -88,6 +88,32 @@ def rigid_translation(sys, distance):
     d = finite_scalar(distance, "distance")
     n = plant.npositions
     return np.r_[np.full(n, d), np.zeros(n)]
+
+
+def _refuse_unstoppable(plant, x0, xf, direction):
+    """Refuse a one-signed input on a free chain without Coulomb friction.
+
+    The chain's momentum ``p = 1' M v`` changes only by the input and the
+    friction (``dp/dt = u - f``); with ``u >= 0`` in the direction of motion
+    and no Coulomb friction it can only grow, so a chain that starts at rest
+    never comes back to rest after moving.
+    """
+    if plant.M is None:
+        return
+    n = plant.npositions
+    ones_m = np.ones(n) @ plant.M
+    drift = ones_m @ plant.A[n:2 * n, :]
+    if np.max(np.abs(drift)) > 1e-9 * np.max(np.abs(plant.A)) * np.max(np.abs(ones_m)):
+        return  # springs or dampers to ground take momentum away
+    if np.any(x0[n:2 * n] != 0):
+        return
+    if direction * (ones_m @ xf[n:2 * n]) <= 0:
+        raise InfeasibleError("a one-signed input cannot stop this chain: without Coulomb "
+                              "friction nothing takes away the momentum the input gives, so "
+                              "the body never comes to rest again. Friction is what stops "
+                              "positive pulses (paper Section 4): give friction=Friction(...) "
+                              "with coulomb > 0, or allow both signs (positive=False, "
+                              "umin < 0)")
 
 
 def _bounds(umax, umin, positive):
@@ -260,6 +286,8 @@ class Manoeuvre:
             raise CtrlfricError(f"the largest force in the direction of motion ({upper:g}) "
                                 f"must exceed the static friction ({friction.static:g}), or "
                                 "the body can never break away; raise umax")
+        if lower >= 0 and (friction is None or friction.coulomb == 0):
+            _refuse_unstoppable(plant, x0, xf, direction)
         put(self, "lower", float(lower))
         put(self, "upper", float(upper))
         # the bounds the physical input obeys: positive pulses of a negative move push

@@ -1,38 +1,13 @@
-"""Running sweeps: optional executor and a progress bar that appears when slow."""
+"""Running sweeps: in this process or on any executor, with a progress bar."""
 
-import sys
-import time
+from concurrent.futures import as_completed
+
+from .progress import progress_bar
 
 __all__ = ["map_sweep"]
 
-#: a sweep shows its progress bar once it has run this long (seconds)
-PROGRESS_DELAY = 1.0
 
-
-class _Progress:
-    def __init__(self, total, label, enabled, stream=None):
-        self.total, self.label, self.enabled = total, label, enabled
-        self.stream = stream or sys.stderr
-        self.start = time.perf_counter()
-        self.shown = False
-
-    def update(self, done):
-        if not self.enabled:
-            return
-        elapsed = time.perf_counter() - self.start
-        if not self.shown and elapsed < PROGRESS_DELAY:
-            return
-        self.shown = True
-        width = 30
-        filled = int(width * done / max(self.total, 1))
-        self.stream.write(f"\r{self.label} [{'#' * filled}{'.' * (width - filled)}] "
-                          f"{done}/{self.total} {elapsed:5.1f} s")
-        if done == self.total:
-            self.stream.write("\n")
-        self.stream.flush()
-
-
-def map_sweep(func, items, *, executor=None, progress=True, label="sweep"):
+def map_sweep(func, items, *, executor=None, progress=None, label="sweep"):
     """Apply ``func`` to every item, in order, optionally on an executor.
 
     Parameters
@@ -44,15 +19,16 @@ def map_sweep(func, items, *, executor=None, progress=True, label="sweep"):
         Any executor: a ``ProcessPoolExecutor`` locally, or the executor of a
         ``dask.distributed`` client (``client.get_executor()``) to spread a
         large sweep over machines.  None runs in this process.
-    progress : bool
-        Show a progress bar on stderr once the sweep has run for more than a
-        second.
+    progress : bool or None
+        Progress bar (tqdm, :mod:`ctrlfric.progress`): None shows it on a
+        terminal or in a notebook, True always, False never.  On an executor
+        it advances as futures complete, in any order.
     label : str
 
     Returns
     -------
     list
-        ``[func(item) for item in items]``.
+        ``[func(item) for item in items]``, in the order of ``items``.
 
     Examples
     --------
@@ -61,16 +37,14 @@ def map_sweep(func, items, *, executor=None, progress=True, label="sweep"):
     [1, 2, 3]
     """
     items = list(items)
-    bar = _Progress(len(items), label, progress)
-    if executor is None:
-        out = []
-        for i, item in enumerate(items):
-            out.append(func(item))
-            bar.update(i + 1)
-        return out
-    futures = [executor.submit(func, item) for item in items]
-    out = []
-    for i, fut in enumerate(futures):
-        out.append(fut.result())
-        bar.update(i + 1)
-    return out
+    with progress_bar(len(items), label, progress) as bar:
+        if executor is None:
+            out = []
+            for item in items:
+                out.append(func(item))
+                bar.update(1)
+            return out
+        futures = [executor.submit(func, item) for item in items]
+        for _ in as_completed(futures):
+            bar.update(1)
+        return [fut.result() for fut in futures]

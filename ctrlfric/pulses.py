@@ -10,6 +10,7 @@ import json
 import numpy as np
 
 from .exceptions import CtrlfricError
+from .export import Tabular
 from .manoeuvre import input_span
 from .plots import pulse_sequence_plot
 from .validation import finite_array
@@ -20,7 +21,21 @@ BANG, OFF, COMPENSATION, TRANSITION = "bang", "off", "compensation", "transition
 KINDS = (BANG, OFF, COMPENSATION, TRANSITION)
 
 
-class PulseSequence:
+def _servo_period(period, length):
+    try:
+        period = float(period)
+    except (TypeError, ValueError):
+        raise CtrlfricError(f"period must be a number of seconds, got {period!r}") from None
+    if not np.isfinite(period) or period <= 0:
+        raise CtrlfricError(f"period must be a positive number of seconds, got {period!r}")
+    if period > length:
+        raise CtrlfricError(f"period {period:g} s is longer than the whole input "
+                            f"({length:g} s): give the servo period of the controller, a "
+                            "small fraction of t_f")
+    return period
+
+
+class PulseSequence(Tabular):
     """A piecewise-constant input ``u(t)``.
 
     Parameters
@@ -280,10 +295,73 @@ class PulseSequence:
                 bps.append(end)
         return PulseSequence(bps, out_a, out_k)
 
+    def quantize(self, period):
+        """Round the breakpoints to multiples of a servo period.
+
+        Every breakpoint ``t_i`` becomes ``t_0 + P round((t_i - t_0) / P)``;
+        pieces that shrink to nothing are dropped and neighbours of equal
+        kind and amplitude merged.  Amplitudes are kept.  To know what the
+        rounding costs on the plant, quantise a design instead
+        (:meth:`ctrlfric.DesignResult.quantize`), which verifies it again.
+
+        Parameters
+        ----------
+        period : float
+            Servo period ``P`` in s, at most the sequence's length.
+
+        Returns
+        -------
+        PulseSequence
+            Breakpoints on the tick grid.
+
+        Examples
+        --------
+        >>> import ctrlfric as cf
+        >>> cf.PulseSequence([0.0, 0.98, 2.06], [1.0, -1.0]).quantize(0.1).breakpoints
+        array([0. , 1. , 2.1])
+        """
+        period = _servo_period(period, self.tf - self.breakpoints[0])
+        start = self.breakpoints[0]
+        ticks = np.rint((self.breakpoints - start) / period).astype(int)
+        bps, amps, kinds = [ticks[0]], [], []
+        for i, (a, k) in enumerate(zip(self.amplitudes, self.kinds, strict=True)):
+            if ticks[i + 1] <= bps[-1]:
+                continue  # the piece is shorter than half a tick
+            if amps and kinds[-1] == k and amps[-1] == a:
+                bps[-1] = ticks[i + 1]
+                continue
+            bps.append(ticks[i + 1])
+            amps.append(float(a))
+            kinds.append(k)
+        return PulseSequence(start + period * np.asarray(bps, float), amps, kinds)
+
+    def columns(self):
+        """Column names of :meth:`rows`, :meth:`to_csv` and :meth:`to_pandas`."""
+        return ["start [s]", "end [s]", "width [s]", "u [N]", "kind"]
+
+    def rows(self):
+        """One row per piece: start, end, width, amplitude, kind.
+
+        Examples
+        --------
+        >>> import ctrlfric as cf
+        >>> print(cf.PulseSequence([0, 1, 2], [1.0, -1.0]).to_csv())
+        start [s],end [s],width [s],u [N],kind
+        0.0,1.0,1.0,1.0,bang
+        1.0,2.0,1.0,-1.0,bang
+        <BLANKLINE>
+        """
+        return [(float(s), float(e), float(e - s), float(a), k) for s, e, a, k in
+                zip(self.breakpoints[:-1], self.breakpoints[1:], self.amplitudes, self.kinds,
+                    strict=True)]
+
+    def _caption(self):
+        return repr(self)
+
     def to_dict(self):
-        """JSON-ready dict (see :meth:`from_dict`)."""
+        """JSON-ready dict (see :meth:`from_dict`), with a ``'units'`` map."""
         return {"breakpoints": self.breakpoints.tolist(), "amplitudes": self.amplitudes.tolist(),
-                "kinds": list(self.kinds)}
+                "kinds": list(self.kinds), "units": {"breakpoints": "s", "amplitudes": "N"}}
 
     @classmethod
     def from_dict(cls, data):

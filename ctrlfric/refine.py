@@ -50,8 +50,10 @@ from scipy.optimize import OptimizeResult, least_squares, minimize
 
 from .config import get
 from .exceptions import CtrlfricError
+from .export import html_table
 from .plots import refined_plot
 from .pulses import BANG, COMPENSATION, OFF, PulseSequence
+from .quantize import QuantizedInput
 from .simulate import simulate_friction
 from .verify import verify_sequence
 
@@ -126,6 +128,27 @@ class RefinedDesign(OptimizeResult):
     def plot(self, ax=None):
         """The refined over the sampled input (:func:`ctrlfric.plots.refined_plot`)."""
         return refined_plot(self, ax=ax)
+
+    def quantize(self, period):
+        """The refined switch times on a servo clock, verified again.
+
+        See :meth:`ctrlfric.DesignResult.quantize`; a failed refinement
+        quantises the sampled design's pulses (its verified fallback).
+
+        Returns
+        -------
+        QuantizedInput
+        """
+        return QuantizedInput(self.design.manoeuvre, self.pulses, period)
+
+    def _repr_html_(self):
+        rows = [["status", self.message], ["method, stopped", f"{self.method}, {self.stopped}"],
+                ["t_f [s]", self.tf],
+                ["switch times [s]", ", ".join(f"{t:.6f}" for t in self.switch_times)],
+                ["residual (rel.)", self.residual], ["seconds", self.seconds]]
+        if self.residual_energy is not None:
+            rows.append(["residual energy [J]", self.residual_energy])
+        return html_table(["", "value"], rows, caption="ctrlfric refined design")
 
     def __repr__(self):
         return (f"RefinedDesign(success={self.success}, method={self.method!r}, "

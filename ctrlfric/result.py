@@ -6,16 +6,26 @@ import control as ct
 import numpy as np
 
 from .exceptions import VerificationWarning
+from .export import Tabular, html_table, with_units
 from .plots import design_plot
 from .pulses import PulseSequence
+from .quantize import QuantizedInput
 from .refine import refine
 from .robust import MultiModel
 from .sensitivity import SensitivityModel
 
-__all__ = ["DesignResult"]
+__all__ = ["DesignResult", "UNITS"]
+
+#: units of the fields of :meth:`DesignResult.to_dict` (relative errors are fractions of L)
+UNITS = {"tf": "s", "dt": "s", "u": "N", "u_equivalent": "N", "switch_times": "s",
+         "pulses": "start, end: s; amplitude: N", "design_seconds": "s",
+         "final_state_error": "1 (relative to L and L / tf)",
+         "nonlinear_final_state_error": "m (positions), m/s (velocities)",
+         "nonlinear_position_error": "1 (relative to L)", "residual_energy": "J",
+         "velocity_epsilon": "m/s"}
 
 
-class DesignResult:
+class DesignResult(Tabular):
     """Result of :func:`ctrlfric.design_rest_to_rest`.
 
     The input is sampled: ``inputs[k]`` is held on ``[time[k], time[k + 1])``,
@@ -246,8 +256,70 @@ class DesignResult:
             lines.append(f"  nonlinear residual energy: {self.residual_energy:.3e} J")
         return "\n".join(lines)
 
+    def quantize(self, period):
+        """The design's pulses on a servo clock of period ``period``, verified again.
+
+        The switch times of :attr:`pulses` are rounded to multiples of the
+        period (:meth:`ctrlfric.PulseSequence.quantize`) and the rounded
+        input is run through the stick-slip simulator; the result says
+        whether it still meets the design's thresholds and what residual
+        energy the rounding leaves.
+
+        Parameters
+        ----------
+        period : float
+            Servo period in s.
+
+        Returns
+        -------
+        QuantizedInput
+            With :meth:`~ctrlfric.quantize.QuantizedInput.controller_table`
+            and :meth:`~ctrlfric.quantize.QuantizedInput.to_csv`.
+        """
+        return QuantizedInput(self.manoeuvre, self.pulses, period)
+
+    def columns(self):
+        """Column names of :meth:`rows` (units in brackets)."""
+        n = self.plant.npositions
+        units = ["m"] * n + ["m/s"] * n if n is not None else [""] * self.states.shape[0]
+        labels = [f"{name} [{unit}]" if unit else name
+                  for name, unit in zip(self.sys.state_labels, units, strict=False)]
+        return ["t [s]", "u [N]", "u_equivalent [N]", "stuck"] + labels
+
+    def rows(self):
+        """The sampled design, one row per sample time ``t_k`` (:meth:`to_csv`, :meth:`to_pandas`).
+
+        A row holds the LP input and the equivalent input held on
+        ``[t_k, t_{k+1})`` (zero in the last row: at rest after ``t_f``),
+        whether the body is stuck there, and the LP's states.  For a servo
+        table of switch times use :meth:`quantize` and its ``to_csv``, or
+        ``pulses.to_csv()``.  ``res.response().to_pandas()`` gives
+        python-control's own table of the LP response.
+        """
+        u = np.r_[self.inputs, 0.0]
+        ueq = np.r_[self.inputs_equivalent, 0.0]
+        stuck = np.r_[self.stuck, False]
+        return [[float(self.time[k]), float(u[k]), float(ueq[k]), bool(stuck[k])]
+                + [float(x) for x in self.states[:, k]] for k in range(self.time.size)]
+
+    def _repr_html_(self):
+        rows = [["status", self.message], ["t_f [s]", self.tf],
+                ["N, dt [s]", f"{self.num_samples}, {self.dt:.4g}"],
+                ["switch times [s]", ", ".join(f"{t:.5f}" for t in self.switch_times)],
+                ["pulses", len(self.pulses.pulses())],
+                ["stuck intervals", int(np.sum(self.stuck))],
+                ["LP solves, design time [s]", f"{self.lp_solves}, {self.design_seconds:.3f}"],
+                ["linear final-state error (rel.)", self.final_state_error],
+                ["nonlinear position error (rel.)", self.nonlinear_position_error]]
+        if self.residual_energy is not None:
+            rows.append(["residual energy [J]", self.residual_energy])
+        return html_table(["", "value"], rows, caption="ctrlfric rest-to-rest design")
+
     def to_dict(self):
-        """JSON-ready summary (the CLI's ``--json`` output)."""
+        """JSON-ready summary (the CLI's ``--json`` output), with a ``'units'`` map."""
+        return with_units(self._fields(), UNITS)
+
+    def _fields(self):
         return {
             "success": self.success,
             "tf": self.tf,

@@ -4,13 +4,16 @@ import numpy as np
 
 from .energy import residual_energy
 from .exceptions import CtrlfricError
+from .export import to_frame
 from .plant import chain_from_statespace
+from .progress import progress_bar
 from .simulate import simulate_friction
 
 __all__ = ["residual_energy_sweep"]
 
 
-def residual_energy_sweep(result, parameter="k", factors=None, *, friction=None):
+def residual_energy_sweep(result, parameter="k", factors=None, *, friction=None,
+                          progress=None, as_frame=False):
     """Nonlinear residual energy at ``t_f`` with a parameter scaled.
 
     For each factor the plant's parameter is multiplied by it, the design's
@@ -28,10 +31,17 @@ def residual_energy_sweep(result, parameter="k", factors=None, *, friction=None)
         Multipliers; default ``linspace(0.8, 1.2, 21)``.
     friction : Friction, optional
         Friction of the simulated plant; default the design's.
+    progress : bool or None
+        Progress bar (:mod:`ctrlfric.progress`): None on a terminal or in a
+        notebook, True always, False never.
+    as_frame : bool
+        Return a :class:`pandas.DataFrame` with the columns ``factor`` and
+        ``residual energy [J]`` (needs ``ctrlfric[pandas]``).
 
     Returns
     -------
     factors, energies : ndarray
+        Or one DataFrame with ``as_frame=True``.
 
     Examples
     --------
@@ -48,9 +58,15 @@ def residual_energy_sweep(result, parameter="k", factors=None, *, friction=None)
         raise CtrlfricError("factors must be a nonempty 1-D array of positive multipliers")
     friction = result.friction if friction is None else friction
     energies = []
-    for f in factors:
-        plant = chain.scaled(parameter, float(f))
-        sim = simulate_friction(plant.statespace(), result.time, result.inputs_equivalent,
-                                friction, result.initial_state)
-        energies.append(residual_energy(plant, sim.final_state, result.final_state))
-    return factors, np.asarray(energies)
+    with progress_bar(factors.size, f"residual energy over {parameter}", progress) as bar:
+        for f in factors:
+            plant = chain.scaled(parameter, float(f))
+            sim = simulate_friction(plant.statespace(), result.time, result.inputs_equivalent,
+                                    friction, result.initial_state)
+            energies.append(residual_energy(plant, sim.final_state, result.final_state))
+            bar.update(1)
+    energies = np.asarray(energies)
+    if as_frame:
+        return to_frame([f"factor of {parameter}", "residual energy [J]"],
+                        zip(factors.tolist(), energies.tolist(), strict=True))
+    return factors, energies

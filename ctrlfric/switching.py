@@ -7,6 +7,7 @@ import numpy as np
 from .config import get
 from .design import design_rest_to_rest, rigid_translation
 from .exceptions import CtrlfricError
+from .export import Tabular
 from .parallel import map_sweep
 from .plots import switching_map_plot
 from .pulses import COMPENSATION
@@ -59,7 +60,7 @@ def _point(args):
 
 
 @dataclass
-class SwitchingMap:
+class SwitchingMap(Tabular):
     """Switch times and final times of positive-pulse designs (Figure 10).
 
     Attributes
@@ -98,13 +99,38 @@ class SwitchingMap:
             lines.append(f"{d:>10.4g} {r:>6} {tf:>10.5f}  " + " ".join(f"{t:.5f}" for t in sw))
         return "\n".join(lines)
 
+    def columns(self):
+        """Columns of :meth:`rows`: one ``switch i [s]`` column per switch of the longest row."""
+        width = max((len(sw) for sw in self.switch_times), default=0)
+        return (["d [m]", "region", "t_f [s]"] + [f"switch {i + 1} [s]" for i in range(width)]
+                + ["success", "lp_solves", "design_seconds [s]"])
+
+    def rows(self):
+        """One row per distance (:meth:`to_csv`, :meth:`to_pandas`); missing switches are NaN."""
+        width = max((len(sw) for sw in self.switch_times), default=0)
+        return [[float(d), r, float(tf)] + [float(t) for t in sw] + [np.nan] * (width - len(sw))
+                + [bool(ok), int(n), float(s)]
+                for d, r, tf, sw, ok, n, s in zip(self.distances, self.regions, self.tf,
+                                                  self.switch_times, self.success,
+                                                  self.lp_solves, self.design_seconds,
+                                                  strict=True)]
+
+    def to_dict(self):
+        """JSON-ready dict (the CLI's ``map --json``), with a ``'units'`` map."""
+        return {"distances": self.distances.tolist(), "regions": list(self.regions),
+                "tf": self.tf.tolist(), "switch_times": [sw.tolist() for sw in self.switch_times],
+                "success": self.success.tolist(), "lp_solves": self.lp_solves.tolist(),
+                "design_seconds": self.design_seconds.tolist(),
+                "units": {"distances": "m", "tf": "s", "switch_times": "s",
+                          "design_seconds": "s"}}
+
     def plot(self, ax=None):
         """Switch times and t_f against d (:func:`ctrlfric.plots.switching_map_plot`)."""
         return switching_map_plot(self, ax=ax)
 
 
 def switching_map(sys, friction, umax, distances=None, *, num_samples=None,
-                  desensitize=None, executor=None, progress=True):
+                  desensitize=None, executor=None, progress=None):
     """Positive-pulse designs over a range of displacements (Figure 10).
 
     Parameters
@@ -121,8 +147,9 @@ def switching_map(sys, friction, umax, distances=None, *, num_samples=None,
     executor : concurrent.futures.Executor, optional
         Spread the designs over a process pool or a dask cluster
         (:func:`ctrlfric.parallel.map_sweep`).
-    progress : bool
-        Progress bar on stderr when the sweep takes more than a second.
+    progress : bool or None
+        Progress bar (:mod:`ctrlfric.progress`): None shows it on a terminal
+        or in a notebook, True always, False never.
 
     Returns
     -------

@@ -12,7 +12,9 @@ import numpy as np
 
 from .config import get
 from .design import design_rest_to_rest
+from .export import Tabular
 from .plots import tradeoff_plot
+from .progress import progress_bar
 from .robust import RangeRobustness
 from .sweep import residual_energy_sweep
 from .validation import sample_count
@@ -21,7 +23,7 @@ __all__ = ["RobustTradeoff", "robust_tradeoff"]
 
 
 @dataclass
-class RobustTradeoff:
+class RobustTradeoff(Tabular):
     """Final time against worst-case residual energy (range-robust vs sensitivity).
 
     Attributes
@@ -60,6 +62,17 @@ class RobustTradeoff:
             lines.append(f"{lab:<22} {tf:>10.5f} {e:>12.3e}")
         return "\n".join(lines)
 
+    def columns(self):
+        """Columns of :meth:`rows`: one energy column per factor."""
+        return (["design", "t_f [s]", "worst energy [J]"]
+                + [f"energy at {f:g} [J]" for f in self.factors])
+
+    def rows(self):
+        """One row per design (:meth:`to_csv`, :meth:`to_pandas`)."""
+        return [[lab, float(tf), float(w)] + [float(e) for e in es]
+                for lab, tf, w, es in zip(self.labels, self.tf, self.worst_energy,
+                                          self.energies, strict=True)]
+
     def plot(self, ax=None):
         """t_f against worst residual energy (:func:`ctrlfric.plots.tradeoff_plot`)."""
         return tradeoff_plot(self, ax=ax)
@@ -67,7 +80,8 @@ class RobustTradeoff:
 
 def robust_tradeoff(sys, final_state, *, umax, friction=None, positive=False,
                     parameter="k", factors=(0.8, 0.9, 1.1, 1.2),
-                    tolerances=(0.05, 0.02, 0.01, 0.005), num_samples=None):
+                    tolerances=(0.05, 0.02, 0.01, 0.005), num_samples=None,
+                    progress=None):
     """Compare range-robust designs of several tolerances with the sensitivity design.
 
     Parameters
@@ -84,6 +98,9 @@ def robust_tradeoff(sys, final_state, *, umax, friction=None, positive=False,
         Parameter multipliers of the range (and of the evaluation).
     tolerances : sequence of float
         Residual boxes of the range-robust designs.
+    progress : bool or None
+        Progress bar over the designs (:mod:`ctrlfric.progress`): None on a
+        terminal or in a notebook, True always, False never.
 
     Returns
     -------
@@ -102,14 +119,19 @@ def robust_tradeoff(sys, final_state, *, umax, friction=None, positive=False,
     """
     num_samples = sample_count(get("design.num_samples", num_samples))
     kw = dict(umax=umax, friction=friction, positive=positive, num_samples=num_samples)
-    designs = [design_rest_to_rest(sys, final_state, **kw),
-               design_rest_to_rest(sys, final_state, desensitize=parameter, **kw)]
-    labels = ["regular", f"sensitivity ({parameter})"]
-    for tol in tolerances:
-        designs.append(design_rest_to_rest(
-            sys, final_state, robust=RangeRobustness(parameter, tuple(factors), tol), **kw))
-        labels.append(f"range tol={tol:g}")
-    energies = np.array([residual_energy_sweep(d, parameter, factors)[1] for d in designs])
+    specs = [("regular", {}), (f"sensitivity ({parameter})", {"desensitize": parameter})]
+    specs += [(f"range tol={tol:g}",
+               {"robust": RangeRobustness(parameter, tuple(factors), tol)}) for tol in tolerances]
+    designs, energies = [], []
+    with progress_bar(len(specs), "robust trade-off", progress) as bar:
+        for _, extra in specs:
+            design = design_rest_to_rest(sys, final_state, **kw, **extra)
+            designs.append(design)
+            energies.append(residual_energy_sweep(design, parameter, factors,
+                                                  progress=False)[1])
+            bar.update(1)
+    labels = [label for label, _ in specs]
+    energies = np.array(energies)
     return RobustTradeoff(labels=labels, tf=np.array([d.tf for d in designs]),
                           worst_energy=energies.max(axis=1), energies=energies,
                           factors=np.asarray(factors, float), designs=designs)

@@ -125,3 +125,106 @@ def test_a_closed_pipe_is_not_a_traceback():
                           "--umax 1 --distance 1 --samples 60 | true", shell=True,
                           capture_output=True, text=True, timeout=120)
     assert proc.stderr == ""
+
+
+# ---- polish: version, help, aliases, output paths checked first ------------------
+
+def test_version(capsys):
+    with pytest.raises(SystemExit) as exit_:
+        main(["--version"])
+    assert exit_.value.code == 0 and capsys.readouterr().out.strip() == f"ctrlfric {cf.__version__}"
+
+
+@pytest.mark.parametrize("command", ["design", "baseline", "map", "paper"])
+def test_every_subcommand_has_examples_and_every_option_help(command, capsys):
+    from ctrlfric.cli import _parser
+
+    with pytest.raises(SystemExit):
+        main([command, "--help"])
+    text = capsys.readouterr().out
+    assert "examples:" in text and f"ctrlfric {command}" in text.split("examples:")[1]
+    sub = next(a for a in _parser()._actions if a.dest == "command").choices[command]
+    for action in sub._actions:
+        assert action.help, f"{command} {action.option_strings} has no help"
+    # every example of the epilog parses
+    for line in text.split("examples:")[1].splitlines():
+        if line.strip().startswith("ctrlfric "):
+            _parser().parse_args(line.split()[1:])
+
+
+def test_one_spelling_for_the_force_and_the_sample_count(capsys):
+    code, out, _ = run(["baseline", "--masses", "80", "100", "--coulomb", "111", "--umax", "500",
+                        "--distance", "0.001", "--json"], capsys)
+    assert code == 0 and json.loads(out)["units"]["pulse_width"] == "s"
+    code, out, _ = run(["design", "--masses", "1", "--force", "1", "--distance", "1",
+                        "--num-samples", "40", "--json", "--no-refine"], capsys)
+    assert code == 0 and json.loads(out)["num_samples"] == 40
+
+
+def test_bad_output_paths_fail_before_any_design(tmp_path, capsys, monkeypatch):
+    import ctrlfric.cli as cli
+
+    def no_work(*args, **kwargs):
+        raise AssertionError("the sweep ran before the output path was checked")
+
+    monkeypatch.setattr(cli, "switching_map", no_work)
+    monkeypatch.setattr(cli, "design_rest_to_rest", no_work)
+    plant = PAPER[1:]
+    for argv, match in [
+        (["map"] + plant + ["--out", str(tmp_path / "no" / "map.png")], "does not exist"),
+        (["map"] + plant + ["--out", str(tmp_path)], "is a folder"),
+        (["map"] + plant + ["--out", str(tmp_path / "map.pdf")], "must end in .png"),
+        (["map"] + plant + ["--csv", str(tmp_path / "no" / "m.csv")], "does not exist"),
+        (["design"] + plant + ["--distance", "0.1", "--csv", str(tmp_path / "no" / "p.csv")],
+         "does not exist"),
+    ]:
+        code, out, err = run(argv, capsys)
+        assert code == 2 and match in err and len(err.strip().splitlines()) == 1, err
+    existing = tmp_path / "file.txt"
+    existing.write_text("")
+    code, _, err = run(["paper", "--out", str(existing)], capsys)
+    assert code == 2 and "is a file" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("extra, match", [(["--dmin", "0"], "--dmin must be a positive"),
+                                          (["--dmax", "1e-5"], "must be larger than --dmin"),
+                                          (["--points", "0"], "at least 1")])
+def test_map_ranges_are_checked_without_numpy_warnings(extra, match, capsys):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        code, _, err = run(["map"] + PAPER[1:] + extra, capsys)
+    assert code == 2 and match in err and "RuntimeWarning" not in err
+
+
+def test_positive_pulses_without_friction_say_what_stops_the_body(capsys):
+    code, _, err = run(["design", "--masses", "1", "1", "--springs", "1", "--umax", "1",
+                        "--distance", "1", "--positive", "--samples", "40"], capsys)
+    assert code == 4 and "Friction is what stops positive pulses" in err
+
+
+def test_design_period_and_csv(tmp_path, capsys):
+    path = tmp_path / "servo.csv"
+    code, out, _ = run(["design", "--masses", "1", "--umax", "1", "--distance", "1",
+                        "--samples", "40", "--period", "0.25", "--csv", str(path), "--json"],
+                       capsys)
+    data = json.loads(out)
+    assert code == 0 and data["quantized"]["success"]
+    assert data["quantized"]["switch_times"] == pytest.approx([1.0])
+    assert path.read_text().splitlines()[0] == "tick,t [s],u [N]"
+    assert [line.split(",")[0] for line in path.read_text().splitlines()[1:]] == ["0", "4", "8"]
+
+
+def test_map_and_paper_json(capsys, tmp_path):
+    code, out, _ = run(["map"] + PAPER[1:] + ["--points", "2", "--samples", "100", "--json",
+                                               "--quiet", "--csv", str(tmp_path / "m.csv")],
+                       capsys)
+    data = json.loads(out)
+    assert code == 0 and data["regions"] == ["I", "III"] and data["units"]["distances"] == "m"
+    assert (tmp_path / "m.csv").read_text().startswith("d [m],region,t_f [s]")
+    code, out, err = run(["paper", "--json", "--samples", "150", "--quiet"], capsys)
+    data = json.loads(out)
+    assert code == 0 and err == ""
+    assert [d["figure"] for d in data["designs"]][0] == "Figure 3"
+    assert data["units"]["tf"] == "s"

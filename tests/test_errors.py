@@ -58,7 +58,7 @@ def test_errors_are_value_errors(sys):
 def test_unreachable_target_is_infeasible():
     # frictionless oscillator with only positive force can never come back to rest
     sys = cf.mass_spring_chain([1, 1], 1.0)
-    with pytest.raises(cf.InfeasibleError, match="cannot be reached"):
+    with pytest.raises(cf.InfeasibleError, match="cannot stop this chain"):
         cf.design_rest_to_rest(sys, [1, 1, 0, 0], umax=1, positive=True, num_samples=40)
 
 

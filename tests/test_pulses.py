@@ -157,14 +157,25 @@ def test_switching_map_with_executor(two_mass):
     assert serial.regions == pooled.regions
 
 
-def test_progress_bar_only_when_slow(capsys, monkeypatch):
-    from ctrlfric import parallel
+def test_progress_bar_only_when_slow_and_asked(capsys, monkeypatch):
+    from ctrlfric import parallel, progress
 
     parallel.map_sweep(abs, [1, 2], progress=True)
-    assert capsys.readouterr().err == ""
-    monkeypatch.setattr(parallel, "PROGRESS_DELAY", 0.0)
+    assert capsys.readouterr().err == ""          # quicker than PROGRESS_DELAY
+    monkeypatch.setattr(progress, "PROGRESS_DELAY", 0.0)
     parallel.map_sweep(abs, [1, 2], progress=True, label="demo")
-    assert "demo" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "demo" in err and "2/2" in err
+    parallel.map_sweep(abs, [1, 2], label="auto")  # stderr is not a terminal here
+    parallel.map_sweep(abs, [1, 2], progress=False, label="off")
+    assert capsys.readouterr().err == ""
+    monkeypatch.setattr(progress, "_in_notebook", lambda: True)
+    monkeypatch.delenv("TQDM_DISABLE", raising=False)
+    assert progress.progress_enabled(None)
+    monkeypatch.setenv("TQDM_DISABLE", "1")
+    assert not progress.progress_enabled(None)
+    with pytest.raises(cf.CtrlfricError, match="progress must be"):
+        progress.progress_enabled("yes")
 
 
 def test_compare_pulse_designs_figure16():

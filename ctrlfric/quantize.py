@@ -1,0 +1,111 @@
+"""Switch times on a servo clock: quantised inputs, re-verified.
+
+A digital servo changes its command only at multiples of its period ``P``.
+:meth:`ctrlfric.PulseSequence.quantize` rounds every breakpoint of a
+pulse sequence to the nearest tick; :class:`QuantizedInput` (what
+:meth:`ctrlfric.DesignResult.quantize` returns) then runs the rounded input
+through the stick-slip simulator
+(:func:`ctrlfric.verify.verify_sequence`) and reports what the rounding cost:
+the final-position error and the residual energy.  Rounding moves a switch
+by at most ``P / 2``, so a bang-bang input of amplitude ``u`` on a body of
+mass ``m`` misses its target by about ``u P^2 / m`` per switch: choose ``P``
+from the accuracy the machine needs, and read the answer off
+:attr:`QuantizedInput.residual_energy`.
+"""
+
+import numpy as np
+
+from .export import Tabular
+from .verify import verify_sequence
+
+__all__ = ["QuantizedInput"]
+
+#: columns of a controller table
+CONTROLLER_COLUMNS = ("tick", "t [s]", "u [N]")
+
+
+class QuantizedInput(Tabular):
+    """A pulse sequence on a servo clock, with its verification.
+
+    Attributes
+    ----------
+    period : float
+        Servo period ``P`` (s).
+    sequence : PulseSequence
+        The quantised input (breakpoints on multiples of ``P``).
+    original : PulseSequence
+        The input before rounding.
+    ticks : ndarray of int
+        Breakpoints of :attr:`sequence` in ticks of ``P``.
+    tf : float
+        End of the quantised input (s).
+    largest_shift : float
+        Largest change of a breakpoint that was kept (s), at most ``P / 2``.
+    verification : Verification
+        :func:`ctrlfric.verify.verify_sequence` of the quantised input on
+        the stick-slip model.
+    success : bool
+        Whether the quantised input still passes that verification.
+    message : str
+    residual_energy : float
+        Energy left at :attr:`tf` in the stick-slip simulation (J).
+    position_error : float
+        Largest final position error, relative to the move length.
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> res = cf.design_rest_to_rest(cf.mass_spring_chain([1.0], []), [1.0, 0.0],
+    ...                              umax=1, num_samples=40)
+    >>> q = res.quantize(0.5)
+    >>> q.sequence.switch_times, q.success
+    (array([1.]), True)
+    >>> [(tick, t, round(u, 6)) for tick, t, u in q.controller_table()]
+    [(0, 0.0, 1.0), (2, 1.0, -1.0), (4, 2.0, 0.0)]
+    """
+
+    def __init__(self, manoeuvre, original, period):
+        self.original = original
+        self.sequence = original.quantize(period)
+        self.period = float(period)
+        start = self.sequence.breakpoints[0]
+        self.ticks = np.rint((self.sequence.breakpoints - start) / self.period).astype(int)
+        self.tf = self.sequence.tf
+        kept = self.sequence.breakpoints
+        nearest = np.abs(original.breakpoints[:, None] - kept[None, :]).min(axis=0)
+        self.largest_shift = float(nearest.max())
+        self.verification = verify_sequence(manoeuvre, self.sequence)
+        self.success = bool(self.verification.passed)
+        self.message = ("quantised input verified" if self.success else
+                        "quantised input fails its verification: "
+                        + "; ".join(self.verification.failures))
+        self.residual_energy = self.verification.residual_energy
+        self.position_error = self.verification.nonlinear_position_error
+
+    def controller_table(self):
+        """Rows ``(tick, time, u)``: at ``tick`` the servo sets ``u`` (the last row is 0).
+
+        Returns
+        -------
+        list of tuple
+        """
+        seq = self.sequence
+        rows = [(int(n), float(t), float(a)) for n, t, a in
+                zip(self.ticks[:-1], seq.breakpoints[:-1], seq.amplitudes, strict=True)]
+        rows.append((int(self.ticks[-1]), float(seq.tf), 0.0))
+        return rows
+
+    def columns(self):
+        """``tick, t [s], u [N]``: the columns of :meth:`to_csv` and :meth:`to_pandas`."""
+        return list(CONTROLLER_COLUMNS)
+
+    rows = controller_table
+
+    def _caption(self):
+        return (f"{'verified' if self.success else 'NOT verified'} on a {self.period:g} s "
+                f"clock: t_f = {self.tf:.6g} s, residual energy {self.residual_energy:.3g} J")
+
+    def __repr__(self):
+        return (f"QuantizedInput(period={self.period:g}, tf={self.tf:.6g}, "
+                f"success={self.success}, residual_energy={self.residual_energy:.3g})")
+
