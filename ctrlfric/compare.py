@@ -88,9 +88,9 @@ class PulseComparison(Tabular):
                 for i, name in enumerate(self.names)
                 for j, (label, factor) in enumerate(self.plants)]
 
-    def plot(self, ax=None):
+    def plot(self, designs=None, ax=None):
         """Figure 16 (:func:`ctrlfric.plots.pulse_comparison_plot`)."""
-        return pulse_comparison_plot(self, ax=ax)
+        return pulse_comparison_plot(self, designs=designs, ax=ax)
 
 def compare_pulse_designs(example=None, distance=0.001, stiffness_error=0.2, *,
                           num_samples=None, refined=False, progress=None):

@@ -55,12 +55,14 @@ def _held(values):
     return np.r_[v, v[-1]]
 
 
-def design_plot(result, *, nonlinear=True, title=None, ax=None, figsize=(7, 7)):
+def design_plot(result, *, nonlinear=True, title=None, ax=None, figsize=(8.5, 7),
+                stiction_band=None, holding_force=None):
     """Input, displacements and velocities of a design (paper Figures 3-9).
 
     Three panels: the raw LP input and the equivalent input (Eq. 15) as
     steps, the displacements, and the velocities at the samples, with the
-    stick-slip simulation of the equivalent input dashed.
+    stick-slip simulation of the equivalent input dashed.  Legends sit to the
+    right of the panels, off the data.
 
     Parameters
     ----------
@@ -73,12 +75,23 @@ def design_plot(result, *, nonlinear=True, title=None, ax=None, figsize=(7, 7)):
         Panels to draw in (top to bottom).
     figsize : tuple
         Size of a new figure.
+    stiction_band : bool, optional
+        Dashed lines at ``f_c - f_s`` and ``f_c + f_s``: inside this band the
+        LP input of a stuck body can be switched off (Eq. 15, the dashed
+        bounds of Figure 11).  Default: when the body is stuck somewhere.
+    holding_force : bool, optional
+        The force that holds the stuck body against the springs,
+        ``f_c - k(x_2 - x_1)`` for the two-mass plant (in general ``f_c``
+        minus the spring force of Eq. 3), dotted over the stuck intervals:
+        the LP's compensation follows it (Figure 6).  Default: when the body
+        is stuck somewhere.
 
     Returns
     -------
     control.ControlPlot
-        ``lines[0, 0]``: LP input, equivalent input; ``lines[1, 0]`` and
-        ``lines[2, 0]``: one LP trace per mass (then the simulated ones).
+        ``lines[0, 0]``: LP input, equivalent input (then the holding force
+        and the stiction band when drawn); ``lines[1, 0]`` and ``lines[2, 0]``:
+        one LP trace per mass (then the simulated ones).
 
     Examples
     --------
@@ -95,6 +108,18 @@ def design_plot(result, *, nonlinear=True, title=None, ax=None, figsize=(7, 7)):
     top.step(t, _held(result.inputs), where="post", color="0.6", label="LP input")
     top.step(t, _held(result.inputs_equivalent), where="post", color="C0",
              label="equivalent input")
+    friction = result.friction
+    stuck = np.asarray(result.stuck, bool)
+    sticks = friction is not None and bool(stuck.any())
+    if (holding_force if holding_force is not None else sticks) and friction is not None:
+        spring = result.plant.applied_force(result.states[:result.plant.nstates], 0.0)
+        hold = np.where(np.r_[stuck, stuck[-1]], friction.coulomb - spring, np.nan)
+        top.plot(t, hold, ":", color="C3", lw=1.5, label="f_c - spring force (holds the body)")
+    if (stiction_band if stiction_band is not None else sticks) and friction is not None:
+        for level in (friction.coulomb - friction.static, friction.coulomb + friction.static):
+            top.axhline(level, ls="--", color="0.4", lw=0.8,
+                        label="stiction band f_c \u00b1 f_s (Eq. 15)"
+                        if level < friction.coulomb else None)
     top.set_ylabel("input u (N)")
     plant = result.plant
     n = plant.npositions or result.states.shape[0] // 2
@@ -105,15 +130,16 @@ def design_plot(result, *, nonlinear=True, title=None, ax=None, figsize=(7, 7)):
         bottom.plot(t, result.states[n + i], color=f"C{i}", label=labels[n + i])
     if resp is not None:
         for i in range(n):
-            mid.plot(resp.time, resp.states[i], "--", color=f"C{i}", lw=0.8)
+            mid.plot(resp.time, resp.states[i], "--", color=f"C{i}", lw=0.8,
+                     label="stick-slip simulation" if i == 0 else None)
             bottom.plot(resp.time, resp.states[n + i], "--", color=f"C{i}", lw=0.8)
     mid.set_ylabel("displacement (m)")
     bottom.set_ylabel("velocity (m/s)")
     bottom.set_xlabel("time (s)")
-    legends = np.array([a.legend(loc="best", fontsize="small") for a in axes[:, 0]])
+    legends = np.array([a.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0),
+                                 fontsize="small", borderaxespad=0.0) for a in axes[:, 0]])
     if new or title is not None:
-        fig.suptitle(title or f"t_f = {result.tf:.4f} s, N = {result.num_samples}"
-                     + (" (dashed: stick-slip simulation)" if resp is not None else ""))
+        fig.suptitle(title or f"t_f = {result.tf:.4f} s, N = {result.num_samples}")
     if new:
         fig.tight_layout()
     return _result(fig, axes, legends)
@@ -220,38 +246,43 @@ def switching_map_plot(switching, *, ax=None):
     return _result(fig, axes, np.array([[legend]]))
 
 
-def pulse_comparison_plot(comparison, *, ax=None):
+def pulse_comparison_plot(comparison, *, designs=None, ax=None):
     """Figure 16: each design's input (left) and its responses on each plant.
 
     Parameters
     ----------
     comparison : PulseComparison
+    designs : sequence of int, optional
+        Rows to draw (indices into ``comparison.names``); default all.  One
+        row per call gives figures that stay legible at page width.
     ax : array of matplotlib Axes, optional
-        Shape ``(designs, 1 + plants)``.
+        Shape ``(len(designs), 1 + plants)``.
 
     Returns
     -------
     control.ControlPlot
-        ``lines[i, 0]``: input ``i``; ``lines[i, 1 + j]``: ``x1``, ``x2`` on
-        plant ``j``.
+        ``lines[r, 0]``: the input of row ``r``; ``lines[r, 1 + j]``: ``x1``,
+        ``x2`` on plant ``j``.
     """
-    n, m = len(comparison.names), len(comparison.plants)
-    fig, axes, new = _axes(ax, (n, 1 + m), (11, 2.6 * n))
-    for i, name in enumerate(comparison.names):
-        pulse_sequence_plot(comparison.inputs[i], ax=axes[i, 0], color="C0")
-        axes[i, 0].set_title(name, fontsize="small")
+    rows = list(range(len(comparison.names))) if designs is None else list(designs)
+    m = len(comparison.plants)
+    fig, axes, new = _axes(ax, (len(rows), 1 + m), (11, 3.2 * len(rows)))
+    for r, i in enumerate(rows):
+        pulse_sequence_plot(comparison.inputs[i], ax=axes[r, 0], color="C0")
+        axes[r, 0].set_title(comparison.names[i])
+        axes[r, 0].set_xlabel("time (s)")
+        axes[r, 0].set_ylabel("input u (N)")
         for j, (label, _) in enumerate(comparison.plants):
-            r = comparison.responses[i][j]
-            a = axes[i, j + 1]
-            a.plot(r.time, r.states[0], label="x1")
-            a.plot(r.time, r.states[1], label="x2")
-            a.axhline(comparison.distance, color="0.7", lw=0.8)
-            a.set_title(f"{label}: E = {comparison.residual_energy[i, j]:.2e} J",
-                        fontsize="small")
+            resp = comparison.responses[i][j]
+            a = axes[r, j + 1]
+            a.plot(resp.time, resp.states[0], label="x1")
+            a.plot(resp.time, resp.states[1], label="x2")
+            a.axhline(comparison.distance, color="0.7", lw=0.8, label="target d")
+            a.set_title(f"{label}: E = {comparison.residual_energy[i, j]:.2e} J")
             a.set_xlabel("time (s)")
             a.set_ylabel("displacement (m)")
-            if i == 0 and j == 0:
-                a.legend(fontsize="small")
+            if r == 0 and j == m - 1:
+                a.legend(fontsize="small", loc="lower right")
     if new:
         fig.tight_layout()
     return _result(fig, axes)

@@ -256,6 +256,34 @@ class DesignResult(Tabular):
             lines.append(f"  nonlinear residual energy: {self.residual_energy:.3e} J")
         return "\n".join(lines)
 
+    def structure(self):
+        """The pulse structure the paper reports: switch and pulse counts.
+
+        Counted on ``pulses.without_transitions()`` (the sampled LP's
+        one-sample transitions are not switches).
+
+        Returns
+        -------
+        dict
+            ``switches`` (interior switch times), ``pulses`` (bang and
+            compensation segments), ``bang_pulses`` (at an input bound),
+            ``compensation`` (segments holding a stuck body) and
+            ``stuck_intervals``.
+
+        Examples
+        --------
+        >>> import ctrlfric as cf
+        >>> res = cf.design_rest_to_rest(cf.mass_spring_chain([1, 1], 1.0), [1, 1, 0, 0],
+        ...                              umax=1, num_samples=60)
+        >>> res.structure()['switches']   # bang-bang with three switches
+        3
+        """
+        seq = self.pulses.without_transitions()
+        kinds = [kind for _, _, kind, _ in seq.segments()]
+        return {"switches": len(seq.switch_times), "pulses": len(seq.pulses()),
+                "bang_pulses": kinds.count("bang"), "compensation": kinds.count("compensation"),
+                "stuck_intervals": int(np.sum(self.stuck))}
+
     def quantize(self, period):
         """The design's pulses on a servo clock of period ``period``, verified again.
 

@@ -14,9 +14,11 @@
 
 # %%
 import time
+import warnings
 
 import control as ct
 import numpy as np
+import pandas as pd
 
 import ctrlfric as cf
 
@@ -31,7 +33,7 @@ ref = cf.refine(res)
 seconds = time.perf_counter() - t0
 sim = cf.simulate_friction(sys, ref.pulses.breakpoints, ref.pulses.amplitudes)
 rows.append(("ctrlfric LP + refine", ref.tf, seconds, cf.residual_energy(chain, sim.final_state,
-                                                                         target), True))
+                                                                         target), True, ""))
 
 # %%
 for factor in (1.0, 1.05):
@@ -39,19 +41,22 @@ for factor in (1.0, 1.05):
     timepts = np.linspace(0, tf, 41)
     cost = ct.optimal.quadratic_cost(sys, None, np.array([[1e-3]]))
     t0 = time.perf_counter()
-    ocp = ct.optimal.solve_optimal_trajectory(
-        sys, timepts, np.zeros(4), cost,
-        trajectory_constraints=[ct.optimal.input_range_constraint(sys, [-1], [1])],
-        terminal_constraints=[ct.optimal.state_range_constraint(sys, target, target)],
-        print_summary=False)
+    with warnings.catch_warnings(record=True) as caught:  # its failure becomes a table entry
+        warnings.simplefilter("always")
+        ocp = ct.optimal.solve_optimal_trajectory(
+            sys, timepts, np.zeros(4), cost,
+            trajectory_constraints=[ct.optimal.input_range_constraint(sys, [-1], [1])],
+            terminal_constraints=[ct.optimal.state_range_constraint(sys, target, target)],
+            print_summary=False)
     seconds = time.perf_counter() - t0
+    note = "; ".join(str(w.message).split(";")[0] for w in caught)
     # python-control holds inputs linearly between time points: simulate that input
     fine = np.linspace(0, tf, 4001)
     u = np.interp(fine, ocp.time, np.asarray(ocp.inputs).ravel())
     out = ct.forced_response(sys, fine, u, X0=np.zeros(4))
     energy = cf.residual_energy(chain, out.states[:, -1], target)
     rows.append((f"solve_optimal_trajectory, t_f x {factor}", tf, seconds, energy,
-                 bool(ocp.success)))
+                 bool(ocp.success), note))
 
 # %%
 M = float(chain.masses.sum())
@@ -59,11 +64,10 @@ t_half = np.sqrt(M * 1.0 / 1.0)  # accelerate half way with a = u/M, then brake
 rigid = cf.PulseSequence([0, t_half, 2 * t_half], [1.0, -1.0])
 sim = cf.simulate_friction(sys, rigid.breakpoints, rigid.amplitudes)
 rows.append(("rigid-body bang-bang", rigid.tf, 0.0,
-             cf.residual_energy(chain, sim.final_state, target), True))
+             cf.residual_energy(chain, sim.final_state, target), True, ""))
 
-print(f"{'method':<38} {'t_f (s)':>9} {'solve (s)':>10} {'E_res (J)':>11} success")
-for name, tf, sec, e, ok in rows:
-    print(f"{name:<38} {tf:>9.5f} {sec:>10.3f} {e:>11.3e} {ok}")
+pd.DataFrame(rows, columns=["method", "t_f [s]", "solve [s]", "residual energy [J]",
+                            "success", "solver message"])
 
 # %% [markdown]
 # The rigid-body input is fastest but leaves the spring vibrating.  At the
