@@ -1,15 +1,106 @@
-"""Every classroom tutorial runs to completion as a plain script."""
+"""The classroom lessons: they run, they have the parts of a lesson, and their answer
+checks fail when an answer is wrong."""
 
 import pathlib
+import re
 import runpy
+import subprocess
+import sys
 
+import jupytext
+import numpy as np
 import pytest
 
+import ctrlfric as cf
+
 TUTORIALS = sorted((pathlib.Path(__file__).parents[1] / "tutorials").glob("*.py"))
+IDS = [p.name for p in TUTORIALS]
 
 
-@pytest.mark.parametrize("path", TUTORIALS, ids=[p.name for p in TUTORIALS])
+@pytest.mark.parametrize("path", TUTORIALS, ids=IDS)
 @pytest.mark.slow
 def test_tutorial_runs(path, monkeypatch):
     monkeypatch.setenv("MPLBACKEND", "Agg")
     runpy.run_path(str(path), run_name="__main__")
+
+
+def _cells(path):
+    return jupytext.read(path, fmt="py:percent").cells
+
+
+@pytest.mark.parametrize("path", TUTORIALS, ids=IDS)
+def test_tutorial_is_a_lesson(path):
+    cells = _cells(path)
+    text = "\n".join(c.source for c in cells if c.cell_type == "markdown")
+    assert "**Learning objectives.**" in text, "no learning objectives"
+    assert "## The physics" in text and "## The LP in words" in text
+    exercises = re.findall(r"^### Exercise \d+", text, flags=re.M)
+    assert 2 <= len(exercises) <= 4, f"{len(exercises)} exercises"
+    solutions = [c for c in cells if "hide-cell" in c.metadata.get("tags", [])]
+    assert len(solutions) == len(exercises), "one collapsed worked solution per exercise"
+    assert text.count(":::{dropdown} Worked solution") == len(exercises)
+    checks = [c for c in cells if c.cell_type == "code" and c.source.lstrip().startswith(
+        "# answer check") and "assert" in c.source]
+    assert len(checks) >= len(exercises) + 1, "an answer check per exercise, and one more"
+    assert jupytext.read(path).metadata["kernelspec"]["name"] == "python3"
+
+
+def _wrong(value):
+    """A plausible wrong answer of the same kind, or None."""
+    if isinstance(value, bool | np.bool_):
+        return not value
+    if isinstance(value, int | float | np.floating | np.integer):
+        return value * 1.5 + 1
+    if isinstance(value, str):
+        return value + "?"
+    if isinstance(value, np.ndarray) and value.dtype == bool:
+        return ~value
+    if isinstance(value, np.ndarray):
+        return value + 0.1 * (np.abs(value).max() + 1)
+    if isinstance(value, Exception):
+        return cf.CtrlfricError("a different error")
+    return None
+
+
+@pytest.mark.parametrize("path", TUTORIALS, ids=IDS)
+@pytest.mark.slow
+def test_answer_checks_catch_wrong_answers(path, monkeypatch):
+    """Replace each answer by a wrong one: the exercise's check cell must fail."""
+    monkeypatch.setenv("MPLBACKEND", "Agg")
+    monkeypatch.chdir(path.parent)
+    namespace = {"__name__": "__main__"}
+    cells = [c for c in _cells(path) if c.cell_type == "code"]
+    tripped, mutated = 0, 0
+    for i, cell in enumerate(cells):
+        exec(compile(cell.source, f"{path.name}[{i}]", "exec"), namespace)
+        if "hide-cell" not in cell.metadata.get("tags", []):
+            continue
+        names = re.findall(r"^(answer_\d+)\s*=", cell.source, flags=re.M)
+        names += re.findall(r"^\s+(answer_\d+)\s*=", cell.source, flags=re.M)
+        check = cells[i + 1]
+        for name in dict.fromkeys(names):
+            wrong = _wrong(namespace[name])
+            if wrong is None:
+                continue  # an answer that is a whole design: its check reads its fields
+            mutated += 1
+            right, namespace[name] = namespace[name], wrong
+            try:
+                exec(compile(check.source, f"{path.name}[{i + 1}]", "exec"), dict(namespace))
+            except AssertionError:
+                tripped += 1
+            finally:
+                namespace[name] = right
+    assert mutated >= 1 and tripped == mutated, f"{mutated - tripped} wrong answers passed"
+
+
+@pytest.mark.slow
+def test_jupytext_execute_works_with_the_documented_install(tmp_path):
+    out = tmp_path / "lesson1.ipynb"
+    proc = subprocess.run([sys.executable, "-m", "jupytext", "--to", "notebook", "--execute",
+                           str(TUTORIALS[0]), "--output", str(out)],
+                          capture_output=True, text=True, timeout=300,
+                          env={"MPLBACKEND": "Agg", "PATH": str(pathlib.Path(sys.executable)
+                                                               .parent) + ":/usr/bin:/bin"})
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    executed = jupytext.read(out)
+    assert any(c.get("outputs") for c in executed.cells if c.cell_type == "code")

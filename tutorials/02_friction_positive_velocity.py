@@ -1,46 +1,169 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: py:percent
+#   kernelspec:
+#     display_name: Python 3 (ipykernel)
+#     language: python
+#     name: python3
+# ---
+
 # %% [markdown]
-# # 2. Friction and the positive-velocity constraint
+# # Lesson 2: friction and the positive-velocity constraint
 #
-# Coulomb friction `f_c sgn(v)` is not linear.  If the velocity of the body
-# that the input pushes stays positive, the friction is just the constant
-# bias `f_c` and the model is linear again (paper Section 2, Eq. 4).  The LP
-# then adds `v >= eps` at every sample (Eq. 10) and a first input that breaks
-# the body away from static friction (Eq. 11).
+# **Learning objectives.**  After this lesson you can
+#
+# 1. state the static and Coulomb friction model (paper Eqs. 2-3) and say why
+#    it makes the plant nonlinear;
+# 2. explain how keeping the pushed mass's velocity positive turns friction
+#    into a constant bias, so the design stays a linear program (Eqs. 4, 10);
+# 3. say why the first force must exceed static friction (Eq. 11);
+# 4. check a design on the nonlinear stick-slip model.
+#
+# ## The physics
+#
+# The paper's stage (Section 3): `m1 = 80 kg` and `m2 = 100 kg` joined by a
+# spring `k = 111111.1111 N/m`, the motor and the friction both on the first
+# mass, `f_s = 137 N` static and `f_c = 111 N` Coulomb friction, `|u| <= 500 N`.
+# While the first mass slides forward the friction is exactly `f_c`, against
+# the motion.  When it stops, friction becomes whatever holds it (up to
+# `f_s`), and it only moves again once the applied force exceeds `f_s`.
+# That switch is what makes the model nonlinear.
+#
+# ## The LP in words
+#
+# If the first mass *never stops* (its velocity stays above a small `eps`),
+# the friction is the constant `f_c` and the plant is linear with the input
+# `u - f_c`.  So the LP of Lesson 1 gets three additions: the bias `f_c` in
+# the dynamics (Eq. 4), the bounds `v1 >= eps` at every sample (Eq. 10), and
+# a first force above `f_s` to break the body away (Eq. 11).
 
 # %%
 import matplotlib.pyplot as plt
+import numpy as np
 
 import ctrlfric as cf
 
-ex = cf.paper.two_mass_example()          # m1 = 80, m2 = 100, k = 111111.1111
-sys, friction = ex.sys, ex.friction        # f_s = 137 N, f_c = 111 N
+ex = cf.paper.two_mass_example()
+sys, friction = ex.sys, ex.friction
 print(friction)
-
-# %%
 res = cf.design_rest_to_rest(sys, cf.rigid_translation(sys, 0.1), umax=ex.umax,
                              friction=friction)
 print(res.summary())
-print("smallest sampled velocity of mass 1:", res.frictional_velocity[1:-1].min())
-print("first input:", res.inputs[0], ">= static friction", friction.static)
 
 # %% [markdown]
-# The nonlinear stick-slip simulator agrees with the LP's linear prediction
-# because the velocity never reaches zero:
+# ## The nonlinear check
+#
+# ctrlfric runs the input through an exact stick-slip simulation of Eqs. 1-3
+# (it detects every stop and breakaway).  For this long move the velocity
+# never reaches zero, so the simulation agrees with the LP's linear
+# prediction:
 
 # %%
 sim = cf.simulate_friction(sys, res.time, res.inputs_equivalent, friction)
-print("events:", sim.events)
-print("LP final state:        ", res.states[:, -1])
-print("stick-slip final state:", sim.final_state)
-cplt = res.plot()
+fig, ax = plt.subplots(figsize=(7, 3.5))
+ax.plot(res.time, res.frictional_velocity, "o", ms=2, label="LP, at the samples")
+ax.plot(sim.time, sim.states[2], label="stick-slip simulation")
+ax.set_xlabel("time (s)")
+ax.set_ylabel("velocity of mass 1, v1 (m/s)")
+ax.legend()
+fig.tight_layout()
 plt.show()
+print("stick and slip events:", sim.events)
+print("first force", res.inputs[0], "N >= static friction", friction.static, "N")
+
+# %%
+# answer check: no stop, a breakaway first force, and the target reached
+assert not sim.events and sim.states[2, 1:-1].min() > 0
+assert res.inputs[0] >= friction.static
+assert np.allclose(sim.final_state, res.final_state, atol=1e-6 * 0.1)
 
 # %% [markdown]
 # ## Exercises
 #
-# 1. Remove the friction (`friction=None`). Is the manoeuvre faster or slower?
-#    Explain with the bias in Eq. (4).
-# 2. Lower `umax` towards the static friction. What error do you get at
-#    `umax = 130`, and why can the LP not start then?
-# 3. Try `distance = -0.1`: how does ctrlfric treat a move in the negative
-#    direction?
+# ### Exercise 1: is friction a help or a hindrance?
+#
+# Design the same 0.1 m move without friction (`friction=None`) and store its
+# final time in `answer_1`.  Faster or slower than with friction?
+
+# %% tags=["hide-cell"]
+# worked solution
+no_friction = cf.design_rest_to_rest(sys, cf.rigid_translation(sys, 0.1), umax=ex.umax)
+answer_1 = no_friction.tf
+print(f"without friction t_f = {answer_1:.5f} s, with friction {res.tf:.5f} s")
+
+# %% [markdown]
+# :::{dropdown} Worked solution, explained
+# Faster without friction.  Friction takes `f_c = 111 N` off the 500 N while
+# accelerating (389 N net) and adds it while braking (611 N): the slow
+# acceleration costs more time than the quick braking saves.  For a rigid
+# 180 kg body the same reasoning gives
+# `t_f = sqrt(2 d M (1/(u - f_c) + 1/(u + f_c)))` = 0.3892 s against
+# `2 sqrt(d M / u)` = 0.3795 s without friction; the flexible chain needs a
+# little more than its rigid body in both cases.
+# :::
+
+# %%
+# answer check: slower than the frictionless rigid body, faster than with friction
+rigid_bound = 2 * np.sqrt(0.1 * 180 / 500)
+assert rigid_bound < answer_1 < res.tf
+
+# %% [markdown]
+# ### Exercise 2: too weak a motor
+#
+# Try `umax = 130` N.  ctrlfric refuses the problem before solving anything.
+# Catch the error in `answer_2` and read its message: what must change?
+
+# %% tags=["hide-cell"]
+# worked solution
+try:
+    cf.design_rest_to_rest(sys, cf.rigid_translation(sys, 0.1), umax=130,
+                           friction=friction)
+except cf.CtrlfricError as err:
+    answer_2 = err
+print(answer_2)
+
+# %% [markdown]
+# :::{dropdown} Worked solution, explained
+# 130 N is below the static friction of 137 N: the body can never break away,
+# so Eq. 11 has no solution and no `t_f` helps.  The message says to raise
+# `umax`.
+# :::
+
+# %%
+# answer check
+assert isinstance(answer_2, cf.CtrlfricError) and "break away" in str(answer_2)
+
+# %% [markdown]
+# ### Exercise 3: moving backwards
+#
+# Design the move to `-0.1 m` and store its final time in `answer_3`.  How
+# does it compare with the forward move, and what happens to the input?
+
+# %% tags=["hide-cell"]
+# worked solution
+back = cf.design_rest_to_rest(sys, cf.rigid_translation(sys, -0.1), umax=ex.umax,
+                              friction=friction)
+answer_3 = back.tf
+print(f"t_f = {answer_3:.6f} s; first input {back.inputs[0]:.1f} N")
+
+# %% [markdown]
+# :::{dropdown} Worked solution, explained
+# The same time: ctrlfric mirrors the problem (`res.direction = -1`), keeps
+# the velocity positive *in the direction of motion* and mirrors the input
+# back, so the backward input is the forward one with its sign flipped.
+# :::
+
+# %%
+# answer check: the mirror image of the forward design
+assert abs(answer_3 - res.tf) < 1e-6 * res.tf
+assert np.allclose(back.inputs, -res.inputs, atol=1e-3 * ex.umax)
+
+# %% [markdown]
+# ## Summary
+#
+# * Friction is nonlinear, but with the velocity kept positive it is a
+#   constant bias and the design stays an LP (Eqs. 4, 10, 11).
+# * Every design is run through the stick-slip simulator; for long moves it
+#   agrees with the LP.
+# * Next lesson: short moves, where the LP's answer makes the body stick.

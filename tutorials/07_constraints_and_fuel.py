@@ -1,14 +1,27 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: py:percent
+#   kernelspec:
+#     display_name: Python 3 (ipykernel)
+#     language: python
+#     name: python3
+# ---
+
 # %% [markdown]
-# # 7. Constraints and fuel: beyond the minimum-time LP
+# # Lesson 7: constraints and fuel, beyond the minimum-time LP
 #
-# **You will learn to**
+# **Learning objectives.**  After this lesson you can
 #
-# * limit the deflection of a flexible stage during a move, and see what it
-#   costs in time;
-# * say why a bound must hold *between* the samples, not only at them;
-# * trade time for fuel: the minimum-fuel input at a fixed final time.
+# 1. limit the deflection of a flexible stage during a move, and see what it
+#    costs in time;
+# 2. say why a bound must hold *between* the samples, not only at them;
+# 3. trade time for fuel: design the minimum-fuel input at a fixed final
+#    time, and recognise the classic bang-off-bang answer.
 #
-# **The physics.** In the paper's two-mass stage the spring stretches while
+# ## The physics
+#
+# In the paper's two-mass stage the spring stretches while
 # the first mass pushes the second: `x2 - x1` is the deflection of the
 # flexure.  A flexure has a limit.  The constraint `|x2 - x1| <= limit` is
 # linear in the states, so it is one more row of the LP at every sample:
@@ -16,6 +29,13 @@
 # states follow `x(t_k + tau) = e^{A tau} x_k + Gamma(tau) (u_k - f_c)`, so
 # the bound between samples is linear too; ctrlfric adds such rows where a
 # solution passes the bound (a *cut*) and solves again.
+#
+# ## The LP in words
+#
+# The minimum-time LP of Lessons 1-2 with two more rows per sample,
+# `-limit <= x2 - x1 <= limit`; for the fixed-time designs the final time is
+# given and the objective changes: the least `sum |u_k| dt` (fuel) is an LP
+# with one helper variable `s_k >= |u_k|` per sample.
 
 # %%
 import matplotlib.pyplot as plt
@@ -55,6 +75,7 @@ plt.show()
 # propagation:
 
 # %%
+# answer check
 assert limited.success and limited.tf > free.tf
 assert limited.verification.constraint_violation <= 1e-6
 
@@ -87,29 +108,99 @@ assert fuel.success and used["minimum fuel"] < used["minimum time"]
 # %% [markdown]
 # ## Exercises
 #
-# 1. Tighten the limit to 1 mm. How much longer is the move?  *Solution:*
-#    design with `cf.deflection_limit(0, 1, 1e-3)` and compare `tf`; the
-#    check below must still pass.
-# 2. Repeat the minimum-fuel design without friction (`friction=None`). What
-#    shape does the input take?  *Solution:* pulses at `+umax` and `-umax`
-#    with the input off in between (bang-off-bang, four pulses on this plant):
-#    fuel is spent only where it buys the most velocity change.  The check
-#    below counts the samples at `0` or `+-umax`.
-# 3. Replace `'fuel'` by `'peak'`. Why does the peak force fall below `umax`?
-#    *Solution:* with time to spare the smallest force that arrives in time is
-#    enough; the check below compares it with `umax`.
+# ### Exercise 1: a tighter flexure
+#
+# Tighten the limit to 1 mm and store the design in `tight` and its final
+# time in `answer_1`.  How much longer is the move?
+
+# %% tags=["hide-cell"]
+# worked solution
+tight = cf.design_rest_to_rest(ex.sys, target, umax=ex.umax, friction=ex.friction,
+                               constraints=[cf.deflection_limit(0, 1, 1e-3)])
+answer_1 = tight.tf
+print(f"1 mm: t_f = {answer_1:.5f} s; 2 mm: {limited.tf:.5f} s; free: {free.tf:.5f} s")
+
+# %% [markdown]
+# :::{dropdown} Worked solution, explained
+# Every input that keeps the deflection within 1 mm also keeps it within
+# 2 mm, so the 1 mm LP has the smaller feasible set and the longer minimum
+# time.  The stage must accelerate more gently so that the spring stretches
+# less.
+# :::
 
 # %%
-tighter = cf.design_rest_to_rest(ex.sys, target, umax=ex.umax, friction=ex.friction,
-                                 constraints=[cf.deflection_limit(0, 1, 1e-3)])
-assert tighter.success and tighter.tf > limited.tf
-peak = cf.design_fixed_time(ex.sys, target, tf, umax=ex.umax, friction=ex.friction,
-                            objective="peak")
-assert peak.success and np.abs(peak.inputs).max() < ex.umax
+# answer check: slower than the 2 mm design, the limit kept on the samples, and no
+# slack: at 0.999 of answer_1 the 1 mm LP must have no solution
+deflection = tight.states[1] - tight.states[0]
+assert tight.success and limited.tf < answer_1 <= tight.tf * (1 + 1e-9)
+assert np.abs(deflection).max() <= 1e-3 * (1 + 1e-6)
+assert answer_1 >= tight.tf_lower
+
+# %% [markdown]
+# ### Exercise 2: minimum fuel without friction
+#
+# Repeat the minimum-fuel design without friction (`friction=None`), store it
+# in `frictionless` and the number of its pulses in `answer_2`.  What shape
+# does the input take?
+
+# %% tags=["hide-cell"]
+# worked solution
 frictionless = cf.design_fixed_time(ex.sys, target, tf, umax=ex.umax, objective="fuel")
+answer_2 = frictionless.structure()["pulses"]
+print(frictionless.pulses.table())
+
+# %% [markdown]
+# :::{dropdown} Worked solution, explained
+# Pulses at `+umax` and `-umax` with the input off in between: the classic
+# bang-off-bang result of minimum-fuel control.  Fuel is spent only where it
+# buys the most velocity change, at full force; the rest of the time the
+# stage coasts.
+# :::
+
+# %%
+# answer check: (almost) every sample is off or at a bound, in answer_2 separate pulses
 u = frictionless.inputs_equivalent
 on_or_off = np.isclose(np.abs(u), 0.0, atol=1.0) | np.isclose(np.abs(u), ex.umax, atol=1.0)
+at_bound = np.abs(u) > ex.umax / 2
 assert frictionless.success and on_or_off.mean() > 0.9
-print(frictionless.pulses.table())
-print(f"1 mm limit: t_f = {tighter.tf:.5f} s; peak force at 1.5 t_min: "
-      f"{np.abs(peak.inputs).max():.1f} N")
+assert answer_2 == np.count_nonzero(np.diff(np.r_[0, at_bound.astype(int), 0]) == 1)
+
+# %% [markdown]
+# ### Exercise 3: the smallest peak force
+#
+# Replace `'fuel'` by `'peak'` (with friction), store the design in `peak`
+# and its largest force in `answer_3`.  Why does it fall below `umax`?
+
+# %% tags=["hide-cell"]
+# worked solution
+peak = cf.design_fixed_time(ex.sys, target, tf, umax=ex.umax, friction=ex.friction,
+                            objective="peak")
+answer_3 = float(np.abs(peak.inputs).max())
+print(f"peak force at 1.5 t_min: {answer_3:.1f} N")
+
+# %% [markdown]
+# :::{dropdown} Worked solution, explained
+# With 50 % more time than the minimum, a weaker force arrives in time: the
+# LP minimises `max |u_k|` and finds the smallest force that still reaches
+# the target at `t_f`.  At the minimum time itself only `umax` works.
+# :::
+
+# %%
+# answer check: below umax, and no smaller peak reaches the target in time: with the
+# bound lowered by 1 % the fixed-time design has no solution
+assert peak.success and abs(answer_3 - np.abs(peak.inputs).max()) < 1e-9 * ex.umax
+assert answer_3 < ex.umax
+try:
+    cf.design_fixed_time(ex.sys, target, tf, umax=0.99 * answer_3, friction=ex.friction,
+                         objective="peak")
+    raise AssertionError("a 1 % smaller force bound still reaches the target")
+except cf.InfeasibleError:
+    pass
+
+# %% [markdown]
+# ## Summary
+#
+# * Linear constraints on the states are more rows of the same LP, enforced
+#   between the samples by cuts.
+# * At a fixed final time other objectives become LPs (fuel, peak) or a QP
+#   (energy); minimum fuel is bang-off-bang.

@@ -1,0 +1,1 @@
+../../tutorials/01_floating_oscillator.py

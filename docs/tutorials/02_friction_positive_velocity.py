@@ -1,0 +1,1 @@
+../../tutorials/02_friction_positive_velocity.py

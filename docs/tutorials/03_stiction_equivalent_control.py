@@ -1,0 +1,1 @@
+../../tutorials/03_stiction_equivalent_control.py

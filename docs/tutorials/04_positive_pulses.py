@@ -1,0 +1,1 @@
+../../tutorials/04_positive_pulses.py

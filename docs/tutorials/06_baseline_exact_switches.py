@@ -1,0 +1,1 @@
+../../tutorials/06_baseline_exact_switches.py

@@ -1,0 +1,1 @@
+../../tutorials/07_constraints_and_fuel.py
