@@ -33,7 +33,7 @@ def _per_link(value, nlinks, name, *, positive):
 
 
 class MassSpringChain:
-    """A chain of masses joined by springs and dampers (paper Eq. 1).
+    """A chain of masses joined by springs and dampers, the plant of the paper's equation (1).
 
     Mass ``i`` is joined to mass ``i + 1`` by spring ``k_{i+1}`` and damper
     ``c_{i+1}``; the chain floats (no spring to ground).  The single input

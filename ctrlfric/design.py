@@ -144,7 +144,7 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
                         breakaway_margin=None, max_lp_solves=None, desensitize=None,
                         sensitivity_order=1, eliminate_rigid_body=None, robust=None,
                         constraints=None):
-    """Minimum-time rest-to-rest input by linear programming (Eqs. 4-16).
+    """Minimum-time rest-to-rest input by linear programming, the paper's equations (4)-(16).
 
     The input is sampled on ``N`` equal intervals (zero-order hold).  With
     friction, the frictional body's velocity is kept at least ``eps`` at the

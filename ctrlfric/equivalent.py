@@ -42,7 +42,7 @@ def stuck_intervals(frictional_velocity, velocity_floor, tolerance):
 
 def equivalent_control(inputs, stuck, static, coulomb, arriving=None, spring_force=None,
                        hold_margin=1e-3, spring_peak=None):
-    """Equivalent input of Eq. (15) for the positive-direction problem.
+    """Equivalent input during stiction, the paper's equation (15), for the positive direction.
 
     While the body is stuck Coulomb friction does not act, so it is removed
     from the LP input, and where the remaining force needed to stay stuck lies

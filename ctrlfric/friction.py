@@ -10,7 +10,7 @@ __all__ = ["Friction"]
 
 @dataclass(frozen=True)
 class Friction:
-    """Static and Coulomb friction on the actuated mass (paper Eq. 2).
+    """Static and Coulomb friction on the actuated mass, the paper's equation (2).
 
     Parameters
     ----------

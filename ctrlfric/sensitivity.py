@@ -146,7 +146,7 @@ def _reduction(chain):
 
 
 def augment_sensitivity(model, parameters, order=1, eliminate_rigid_body=None):
-    """Augment a plant with normalised sensitivity states (Eqs. 17-25).
+    """Augment a plant with normalised sensitivity states, the paper's equations (17)-(25).
 
     Parameters
     ----------

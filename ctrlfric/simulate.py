@@ -290,7 +290,7 @@ def _input_grid(time, inputs):
 
 def simulate_friction(sys, time, inputs, friction=None, initial_state=0, *, x0=None,
                       method="exact"):
-    """Simulate the plant with static and Coulomb friction (Eqs. 2-3).
+    """Simulate the plant with static and Coulomb friction, the paper's equations (2)-(3).
 
     Parameters
     ----------

@@ -26,6 +26,7 @@ extensions = [
 ]
 myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence"]
 autosummary_generate = True
+templates_path = ["_templates"]  # class pages document their methods (plot, response, ...)
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
 exclude_patterns = ["_build", "conf.py", "**.ipynb_checkpoints"]
