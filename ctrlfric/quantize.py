@@ -51,6 +51,14 @@ class QuantizedInput(Tabular):
         Energy left at :attr:`tf` in the stick-slip simulation (J).
     position_error : float
         Largest final position error, relative to the move length.
+    original_verification : Verification
+        The same check of the input before rounding: what the rounding adds
+        is the difference.  (The pulses of a *sampled* design describe its
+        verified samples only approximately, with switches placed between
+        samples; quantise a refined design, ``res.refine().quantize(P)``, to
+        start from exact switch times.)
+    original_residual_energy, original_position_error : float
+        Its residual energy (J) and relative position error.
 
     Examples
     --------
@@ -81,6 +89,9 @@ class QuantizedInput(Tabular):
                         + "; ".join(self.verification.failures))
         self.residual_energy = self.verification.residual_energy
         self.position_error = self.verification.nonlinear_position_error
+        self.original_verification = verify_sequence(manoeuvre, original)
+        self.original_residual_energy = self.original_verification.residual_energy
+        self.original_position_error = self.original_verification.nonlinear_position_error
 
     def controller_table(self):
         """Rows ``(tick, time, u)``: at ``tick`` the servo sets ``u`` (the last row is 0).

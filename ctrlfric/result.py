@@ -291,7 +291,11 @@ class DesignResult(Tabular):
         period (:meth:`ctrlfric.PulseSequence.quantize`) and the rounded
         input is run through the stick-slip simulator; the result says
         whether it still meets the design's thresholds and what residual
-        energy the rounding leaves.
+        energy the rounding leaves.  :attr:`pulses` places switches that
+        fell between two samples by keeping the sample's impulse, which
+        describes the verified samples only approximately; for exact switch
+        times quantise the refined design, ``res.refine().quantize(period)``
+        (the result reports the unrounded input's figures too).
 
         Parameters
         ----------

@@ -152,6 +152,10 @@ def test_refined_design_quantizes_its_exact_switch_times(bang):
     ref = bang.refine()
     q = ref.quantize(0.5)
     assert q.success and q.sequence.switch_times.tolist() == [1.0]
+    assert q.original_position_error < 1e-9     # the exact input before rounding
+    off = ref.quantize(0.3)                     # rounding alone costs the closed-form 0.045 J
+    assert off.original_residual_energy < 1e-12
+    assert off.residual_energy == pytest.approx(0.045, rel=1e-5)
 
 
 @pytest.mark.parametrize("period, match", [(0.0, "positive"), (-1, "positive"),
