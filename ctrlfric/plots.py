@@ -221,7 +221,7 @@ def switching_map_plot(switching, *, ax=None):
         One line per switch time ``t1, t2, ...`` (NaN where a design has
         fewer), then ``t_f``.
     """
-    fig, axes, _ = _axes(ax, (1, 1), (7, 4.5))
+    fig, axes, new = _axes(ax, (1, 1), (8, 4.5))
     a = axes[0, 0]
     d = switching.distances
     nmax = max((len(s) for s in switching.switch_times), default=0)
@@ -242,7 +242,10 @@ def switching_map_plot(switching, *, ax=None):
     a.set_xscale("log")
     a.set_xlabel("displacement d (m)")
     a.set_ylabel("time (s)")
-    legend = a.legend(fontsize="small", loc="upper left")
+    legend = a.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0),
+                      borderaxespad=0.0)       # beside the axes, off the data
+    if new:
+        fig.tight_layout()
     return _result(fig, axes, np.array([[legend]]))
 
 
