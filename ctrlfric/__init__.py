@@ -9,6 +9,7 @@ from importlib.metadata import version as _version
 
 from . import config, paper, plant, plots
 from .baseline import rigid_body_pulse
+from .batch import design_sweep, sweep_grid
 from .chain import MassSpringChain, mass_spring_chain
 from .compare import PulseComparison, compare_pulse_designs
 from .constraints import SlewRate, StateBound, deflection_limit, velocity_limit
@@ -50,6 +51,7 @@ __all__ = [
     "compare_pulse_designs", "PulseComparison", "switching_map", "SwitchingMap",
     "classify_region", "augment_sensitivity", "SensitivityModel",
     "residual_energy_sweep", "residual_energy_plot", "RangeRobustness",
+    "design_sweep", "sweep_grid",
     "robust_tradeoff", "RobustTradeoff",
     "CtrlfricError", "ModelError", "NonCollocatedError", "InfeasibleError", "SolverError",
     "VerificationWarning", "SamplingWarning",

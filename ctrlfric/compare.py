@@ -5,7 +5,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .baseline import rigid_body_pulse
-from .design import design_rest_to_rest, rigid_translation
+from .batch import sweep_records
+from .design import rigid_translation
 from .energy import residual_energy
 from .export import Tabular
 from .paper import two_mass_example
@@ -111,8 +112,8 @@ def compare_pulse_designs(example=None, distance=0.001, stiffness_error=0.2, *,
         Use the exactly refined pulse widths (:func:`ctrlfric.refine`) for the
         LP designs instead of the sampled equivalent inputs.
     progress : bool or None
-        Progress bar over the two designs and six simulations
-        (:mod:`ctrlfric.progress`): None on a terminal or in a notebook.
+        Progress bar over the six simulations (:mod:`ctrlfric.progress`):
+        None on a terminal or in a notebook.
 
     Returns
     -------
@@ -138,13 +139,14 @@ def compare_pulse_designs(example=None, distance=0.001, stiffness_error=0.2, *,
     chain = chain_from_statespace(sys)
     target = rigid_translation(sys, distance)
     rigid = rigid_body_pulse(distance, float(chain.masses.sum()), ex.friction.coulomb, ex.umax)
-    bar = progress_bar(2 + 6, "pulse comparison", progress)
-    designs = []
-    for des in (None, "k"):
-        designs.append(design_rest_to_rest(sys, target, umax=ex.umax, friction=ex.friction,
-                                           positive=True, num_samples=num_samples,
-                                           desensitize=des))
-        bar.update(1)
+    rows = sweep_records(sys, [{"desensitize": des} for des in (None, "k")],
+                         keep_results=True, progress=False, final_state=target, umax=ex.umax,
+                         friction=ex.friction, positive=True, num_samples=num_samples)
+    for row in rows:
+        if row["exception"] is not None:
+            raise row["exception"]
+    designs = [row["result"] for row in rows]
+    bar = progress_bar(6, "pulse comparison", progress)
     if refined:
         lp_inputs = [refine(d).pulses for d in designs]
     else:  # the sampled equivalent inputs themselves

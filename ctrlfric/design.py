@@ -83,6 +83,8 @@ def _check_size(lp, N):
 
 #: rounds of cuts (intersample velocity, breakaway, state bounds) added and searched again
 MAX_CUT_ROUNDS = 8
+#: reach solutions whose value lies this close to 1 are checked for cuts during the search
+EARLY_CUT_BAND = 1e-3
 #: the exact LP is solved again by HiGHS (a vertex, exact to rounding) when its
 #: interior-point inputs, propagated, miss the target by more than this (scaled; the
 #: verification accepts 1e-6, the paper's designs measure up to 3e-7): a badly
@@ -270,10 +272,15 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     and the LP input is kept where the body comes to rest within an
     interval.
 
-    After the search, :func:`ctrlfric.intersample.find_cuts` checks the
-    solution between samples; violated points and weak restarts become LP
-    rows and the minimum time is searched again from the last lower bound
-    (up to 8 rounds).
+    :func:`ctrlfric.intersample.find_cuts` (and, for state bounds,
+    ``find_bound_cuts``) checks every reach LP's solution on the design's
+    grid between the samples, during the search: violated points and weak
+    restarts become LP rows at once and the reach LP is solved again at the
+    same ``t_f``, so the search certifies its bracket on the LP with the
+    cuts (upper points found before a cut are found again; lower ones stay
+    valid, since cuts only remove inputs).  The certified solution is
+    checked once more; cuts found there start another search from the last
+    lower bound.  Up to 8 rounds each (``cut_rounds`` counts both).
 
     Examples
     --------
@@ -504,9 +511,27 @@ def _search(lp, manoeuvre, settings, started, callables=()):
     deadline = started + get("design.max_seconds")
     rtol = settings.tf_rtol
 
+    early_rounds = []
+
+    def cut_early(solution, n):
+        """Cuts of a reach solution on the design's grid enter the LP during the search."""
+        # only near the root: cuts of an input far from the minimum (its structure can
+        # differ, with restarts the design will not have) would constrain the LP for nothing
+        if n != N or len(early_rounds) >= MAX_CUT_ROUNDS or \
+                abs(solution.phi - 1.0) > EARLY_CUT_BAND:
+            return False
+        velocity, breakaway = find_cuts(lp, solution, stuck_tolerance)
+        bounds = find_bound_cuts(lp, solution)
+        if not (velocity or breakaway or bounds):
+            return False
+        early_rounds.append(len(velocity) + len(breakaway) + len(bounds))
+        lp.add_cuts(N, solution.tf / N, velocity, breakaway, bounds)
+        return True
+
     def lp_first():
         return minimum_time(lp, N, T, rtol=rtol, coarse_samples=get("design.coarse_samples"),
-                            max_lp_solves=budget, tf_max=tf_max, deadline=deadline)
+                            max_lp_solves=budget, tf_max=tf_max, deadline=deadline,
+                            on_solution=cut_early)
 
     def lp_again(search, left):
         # cuts only remove inputs: the lower end stays infeasible, and when the exact LP
@@ -530,6 +555,7 @@ def _search(lp, manoeuvre, settings, started, callables=()):
     try:
         search, solves, rounds = _with_cuts(lp, N, stuck_tolerance, lp_first, lp_again,
                                             budget)
+        rounds += len(early_rounds)
         if callables:
             found = search
             search, more, extra = _with_cuts(lp, N, stuck_tolerance,

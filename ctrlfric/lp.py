@@ -206,6 +206,9 @@ class RestToRestLP:
         self.intersample = IntersampleGrid(plant.A, plant.B, plant.velocity_index)
         self.bound_grids = [IntersampleGrid(plant.A, plant.B, row=c)
                             for c, _, _ in self.state_bounds]
+        #: bounds on one state are variable bounds at the samples, not rows
+        self.single_state_bounds = {b for b, (c, _, _) in enumerate(self.state_bounds)
+                                    if np.count_nonzero(c) == 1}
         self.cuts = {}
 
     @classmethod
@@ -327,6 +330,8 @@ class RestToRestLP:
         nv, nz = V.size, V.size * N
         k = np.arange(1, N)
         for b, (cb, lo, hi) in enumerate(self.state_bounds):
+            if b in self.single_state_bounds:
+                continue  # variable bounds (build)
             coef = (cb * D)[V] / self.bound_scale(b)
             rows = np.repeat(np.arange(N - 1), nv)
             cols = ((k - 1)[:, None] * nv + np.arange(nv)[None, :]).ravel()
@@ -449,6 +454,14 @@ class RestToRestLP:
             lb[np.arange(N - 1) * nv + vel] = self.velocity_floor / D[plant.velocity_index]
             if self.breakaway is not None:
                 lb[nz] = max(lb[nz], self.breakaway / self.input_scale)
+        for b in sorted(self.single_state_bounds):  # c_i x_i within [lo, hi] at 1..N-1
+            cb, lo, hi = self.state_bounds[b]
+            i = int(np.flatnonzero(cb)[0])
+            pos = int(np.searchsorted(V, i))
+            lo_z, hi_z = sorted((lo / (cb[i] * D[i]), hi / (cb[i] * D[i])))
+            idx = np.arange(N - 1) * nv + pos
+            lb[idx] = np.maximum(lb[idx], lo_z)
+            ub[idx] = np.minimum(ub[idx], hi_z)
         lb[nz + N + 1] = 0.0
         # elastic final-state rows: final - z0 - alpha (zf - z0) = e with |e| <= sigma + box.
         # The error e is a variable so that the (dense) condensed rows are equalities:

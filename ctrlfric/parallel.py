@@ -2,6 +2,7 @@
 
 from concurrent.futures import as_completed
 
+from .exceptions import CtrlfricError
 from .progress import progress_bar
 
 __all__ = ["map_sweep"]
@@ -15,10 +16,11 @@ def map_sweep(func, items, *, executor=None, progress=None, label="sweep"):
     func : callable
         A module-level function (picklable, for process pools).
     items : sequence
-    executor : concurrent.futures.Executor, optional
-        Any executor: a ``ProcessPoolExecutor`` locally, or the executor of a
-        ``dask.distributed`` client (``client.get_executor()``) to spread a
-        large sweep over machines.  None runs in this process.
+    executor : concurrent.futures.Executor or dask.distributed.Client, optional
+        Any executor: a ``ProcessPoolExecutor`` locally, or a
+        ``dask.distributed.Client`` (its ``get_executor()`` is used) to spread
+        a large sweep over machines; dask re-runs the task of a worker that
+        dies.  None runs in this process.
     progress : bool or None
         Progress bar (tqdm, :mod:`ctrlfric.progress`): None shows it on a
         terminal or in a notebook, True always, False never.  On an executor
@@ -37,6 +39,11 @@ def map_sweep(func, items, *, executor=None, progress=None, label="sweep"):
     [1, 2, 3]
     """
     items = list(items)
+    if executor is not None and hasattr(executor, "get_executor"):
+        executor = executor.get_executor()  # a dask.distributed.Client
+    if executor is not None and not hasattr(executor, "submit"):
+        raise CtrlfricError(f"executor must be a concurrent.futures.Executor or a "
+                            f"dask.distributed.Client, got {type(executor).__name__}")
     with progress_bar(len(items), label, progress) as bar:
         if executor is None:
             out = []

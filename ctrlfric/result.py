@@ -88,8 +88,8 @@ class DesignResult(Tabular):
         LP budget left a wider bracket (``tf`` is then a verified, feasible
         time, not certified minimal to ``tf_rtol``).
     cut_rounds : int
-        Rounds of intersample-velocity and breakaway cuts added to the LP
-        (:mod:`ctrlfric.intersample`).
+        Rounds of intersample-velocity, breakaway and state-bound cuts added
+        to the LP, during the search and after it (:mod:`ctrlfric.intersample`).
     design_seconds, verify_seconds : float
         Wall time of the design and of its verification.
     solver, solver_status : str

@@ -89,9 +89,13 @@ class _Point:
 class _Counter:
     """Evaluate ``g`` and ``dg/dt_f`` by a reach LP, within a budget of solves."""
 
-    def __init__(self, lp, budget, deadline=None):
+    def __init__(self, lp, budget, deadline=None, on_solution=None):
         self.lp, self.budget, self.count, self.history = lp, budget, 0, []
         self.deadline = deadline
+        #: ``on_solution(solution, N) -> bool``: rows were added to the LP (cuts) and the
+        #: reach LP is solved again at the same t_f; ``generation`` counts such additions
+        self.on_solution = on_solution
+        self.generation = 0
 
     def _spend(self):
         if self.count >= self.budget:
@@ -109,16 +113,24 @@ class _Counter:
         """Seconds left before the deadline (HiGHS's time limit), or None."""
         return None if self.deadline is None else max(1.0, self.deadline - time.perf_counter())
 
-    def __call__(self, tf, N):
+    def _reach(self, tf, N):
         self._spend()
         try:
-            sol = self.lp.solve(tf, N, derivative=True, time_limit=self._left())
+            return self.lp.solve(tf, N, derivative=True, time_limit=self._left())
         except SolverError:  # the interior-point method stalled: dual simplex instead
             if self.lp.solver == "highs":
                 raise
             self._spend()
-            sol = self.lp.solve(tf, N, derivative=True, solver="highs",
-                                time_limit=self._left())
+            return self.lp.solve(tf, N, derivative=True, solver="highs",
+                                 time_limit=self._left())
+
+    def __call__(self, tf, N):
+        sol = self._reach(tf, N)
+        # cut rows found on this solution (the velocity between samples, say) enter the LP
+        # at once: the search goes on with them instead of certifying a minimum first
+        while self.on_solution is not None and self.on_solution(sol, N):
+            self.generation += 1
+            sol = self._reach(tf, N)
         self.history.append((N, tf, sol.phi))
         root = np.sqrt(abs(sol.phi))
         g = np.sign(sol.phi) * root - 1.0
@@ -234,6 +246,7 @@ def _certified_root(g, N, start, rtol, tf_max, floor=None):
     shrink = []
     retreats = 0
     for _ in range(100):
+        generation = g.generation
         try:
             p = g(x, N)
         except SolverError as err:
@@ -249,6 +262,9 @@ def _certified_root(g, N, start, rtol, tf_max, floor=None):
             retreats += 1
             x = 0.5 * (x + previous.tf)
             continue
+        if g.generation != generation:  # rows were added: upper points may be stale
+            bracket.hi, previous = None, None
+            shrink.clear()
         bracket.add(p)
         est = _newton_estimate(p, bracket, previous)
         if floor is not None and est < floor:
@@ -401,7 +417,8 @@ def sample_ladder(num_samples, coarse_samples):
 
 
 def minimum_time(lp, num_samples, guess, *, rtol=1e-7, coarse_samples=48,
-                 max_lp_solves=80, tf_max=None, coarse=True, deadline=None, lower=None):
+                 max_lp_solves=80, tf_max=None, coarse=True, deadline=None, lower=None,
+                 on_solution=None):
     """Smallest final time at which the sampled LP reaches the final state.
 
     Parameters
@@ -432,6 +449,11 @@ def minimum_time(lp, num_samples, guess, *, rtol=1e-7, coarse_samples=48,
         Run the coarse (and intermediate) grids first; False starts at
         ``num_samples`` from ``guess`` (a search again after cuts were
         added, from the previous minimum).
+    on_solution : callable, optional
+        ``on_solution(solution, N) -> bool`` is called with every reach LP's
+        solution; True means it added rows to the LP (cuts only remove
+        inputs), and the reach LP is solved again at the same ``t_f``.  Lower
+        points of the bracket stay valid; upper ones are found again.
 
     Returns
     -------
@@ -454,7 +476,7 @@ def minimum_time(lp, num_samples, guess, *, rtol=1e-7, coarse_samples=48,
     >>> round(search.tf, 3), search.lower < search.tf
     (4.218, True)
     """
-    g = _Counter(lp, max_lp_solves, deadline)
+    g = _Counter(lp, max_lp_solves, deadline, on_solution)
     tf_max = 100.0 * guess if tf_max is None else tf_max
     *levels, final = sample_ladder(num_samples, coarse_samples) if coarse else [num_samples]
     start = guess

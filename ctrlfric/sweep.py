@@ -5,15 +5,23 @@ import numpy as np
 from .energy import residual_energy
 from .exceptions import CtrlfricError
 from .export import to_frame
+from .parallel import map_sweep
 from .plant import chain_from_statespace
-from .progress import progress_bar
 from .simulate import simulate_friction
 
 __all__ = ["residual_energy_sweep"]
 
 
+def _energy_at(args):
+    chain, parameter, factor, result, friction = args
+    plant = chain.scaled(parameter, float(factor))
+    sim = simulate_friction(plant.statespace(), result.time, result.inputs_equivalent,
+                            friction, result.initial_state)
+    return residual_energy(plant, sim.final_state, result.final_state)
+
+
 def residual_energy_sweep(result, parameter="k", factors=None, *, friction=None,
-                          progress=None, as_frame=False):
+                          progress=None, as_frame=False, executor=None):
     """Nonlinear residual energy at ``t_f`` with a parameter scaled.
 
     For each factor the plant's parameter is multiplied by it, the design's
@@ -34,6 +42,8 @@ def residual_energy_sweep(result, parameter="k", factors=None, *, friction=None,
     progress : bool or None
         Progress bar (:mod:`ctrlfric.progress`): None on a terminal or in a
         notebook, True always, False never.
+    executor : concurrent.futures.Executor or dask.distributed.Client, optional
+        Where the simulations run (:func:`ctrlfric.parallel.map_sweep`).
     as_frame : bool
         Return a :class:`pandas.DataFrame` with the columns ``factor`` and
         ``residual energy [J]`` (needs ``ctrlfric[pandas]``).
@@ -57,15 +67,11 @@ def residual_energy_sweep(result, parameter="k", factors=None, *, friction=None,
     if factors.ndim != 1 or factors.size == 0 or np.any(factors <= 0):
         raise CtrlfricError("factors must be a nonempty 1-D array of positive multipliers")
     friction = result.friction if friction is None else friction
-    energies = []
-    with progress_bar(factors.size, f"residual energy over {parameter}", progress) as bar:
-        for f in factors:
-            plant = chain.scaled(parameter, float(f))
-            sim = simulate_friction(plant.statespace(), result.time, result.inputs_equivalent,
-                                    friction, result.initial_state)
-            energies.append(residual_energy(plant, sim.final_state, result.final_state))
-            bar.update(1)
-    energies = np.asarray(energies)
+    chain.scaled(parameter, 1.0)  # an unknown parameter is refused here, not on a worker
+    energies = np.asarray(map_sweep(_energy_at, [(chain, parameter, f, result, friction)
+                                                 for f in factors],
+                                    executor=executor, progress=progress,
+                                    label=f"residual energy over {parameter}"))
     if as_frame:
         return to_frame([f"factor of {parameter}", "residual energy [J]"],
                         zip(factors.tolist(), energies.tolist(), strict=True))

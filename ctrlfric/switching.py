@@ -1,63 +1,18 @@
 """Switching map of the positive-pulse design against displacement (Figure 10)."""
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from .batch import sweep_records
 from .config import get
-from .design import design_rest_to_rest, rigid_translation
 from .exceptions import CtrlfricError
 from .export import Tabular
-from .parallel import map_sweep
 from .plots import switching_map_plot
-from .pulses import COMPENSATION
+from .regions import REGIONS, classify_region
 from .validation import sample_count
 
-__all__ = ["switching_map", "SwitchingMap", "classify_region"]
-
-REGIONS = ("I", "II", "III")
-
-
-def classify_region(result):
-    """Region of a positive-pulse design as Section 4 defines them.
-
-    ``'I'``: the body sticks and static friction alone holds it (two positive
-    pulses, no compensation); ``'II'``: the body sticks and the spring force
-    must be compensated to keep it stuck; ``'III'``: the velocity stays
-    positive throughout (no stiction).
-
-    Parameters
-    ----------
-    result : DesignResult
-
-    Returns
-    -------
-    str
-
-    Examples
-    --------
-    >>> import ctrlfric as cf
-    >>> ex = cf.paper.two_mass_example()
-    >>> res = cf.design_rest_to_rest(ex.sys, cf.rigid_translation(ex.sys, 0.001), umax=500,
-    ...                              friction=ex.friction, positive=True, num_samples=100)
-    >>> cf.classify_region(res)
-    'I'
-    """
-    if not result.stuck.any():
-        return "III"
-    if any(kind == COMPENSATION for _, _, kind, _ in result.pulses.segments()):
-        return "II"
-    return "I"
-
-
-def _point(args):
-    sys, friction, umax, d, num_samples, desensitize = args
-    res = design_rest_to_rest(sys, rigid_translation(sys, d), umax=umax, friction=friction,
-                              positive=True, num_samples=num_samples, desensitize=desensitize)
-    return (res.tf, res.pulses.without_transitions().switch_times, classify_region(res),
-            res.success, res.lp_solves,
-            res.design_seconds)
-
+__all__ = ["switching_map", "SwitchingMap", "classify_region", "REGIONS"]
 
 @dataclass
 class SwitchingMap(Tabular):
@@ -73,6 +28,9 @@ class SwitchingMap(Tabular):
     success : ndarray of bool
     lp_solves : ndarray of int
     design_seconds : ndarray
+    errors : list of str
+        Designs that raised (their distance and error; their ``tf`` is NaN,
+        their region ``'-'``).
 
     Examples
     --------
@@ -90,6 +48,7 @@ class SwitchingMap(Tabular):
     success: np.ndarray
     lp_solves: np.ndarray
     design_seconds: np.ndarray
+    errors: list = field(default_factory=list)
 
     def table(self):
         """Printable table: distance, region, t_f, switch times."""
@@ -144,9 +103,9 @@ def switching_map(sys, friction, umax, distances=None, *, num_samples=None,
         LP samples per design: ``N``; default ``config.defaults['design.num_samples']`` (400).
     desensitize : str, optional
         As in :func:`ctrlfric.design_rest_to_rest`.
-    executor : concurrent.futures.Executor, optional
+    executor : concurrent.futures.Executor or dask.distributed.Client, optional
         Spread the designs over a process pool or a dask cluster
-        (:func:`ctrlfric.parallel.map_sweep`).
+        (:func:`ctrlfric.design_sweep`).
     progress : bool or None
         Progress bar (:mod:`ctrlfric.progress`): None shows it on a terminal
         or in a notebook, True always, False never.
@@ -168,11 +127,17 @@ def switching_map(sys, friction, umax, distances=None, *, num_samples=None,
     if d.size == 0 or np.any(~np.isfinite(d)) or np.any(d <= 0):
         raise CtrlfricError("distances must be positive finite displacements")
     num_samples = sample_count(get("design.num_samples", num_samples))
-    rows = map_sweep(_point, [(sys, friction, umax, float(x), num_samples, desensitize)
-                              for x in d], executor=executor, progress=progress,
-                     label="switching map")
-    return SwitchingMap(distances=d, tf=np.array([r[0] for r in rows]),
-                        switch_times=[np.asarray(r[1]) for r in rows],
-                        regions=[r[2] for r in rows], success=np.array([r[3] for r in rows]),
-                        lp_solves=np.array([r[4] for r in rows]),
-                        design_seconds=np.array([r[5] for r in rows]))
+    rows = sweep_records(sys, [{"distance": float(x)} for x in d], executor=executor,
+                         progress=progress, umax=umax, friction=friction, positive=True,
+                         num_samples=num_samples, desensitize=desensitize)
+    failed = [f"d = {r['distance']:g} m: {r['error']}" for r in rows if r["error"]]
+    if len(failed) == len(rows):
+        raise CtrlfricError("every design of the switching map failed; the first: "
+                            + failed[0])
+    return SwitchingMap(distances=d, tf=np.array([r["tf [s]"] for r in rows]),
+                        switch_times=[np.asarray(r["switch_times [s]"]) for r in rows],
+                        regions=[r["region"] or "-" for r in rows],
+                        success=np.array([r["success"] for r in rows]),
+                        lp_solves=np.array([r["lp_solves"] for r in rows]),
+                        design_seconds=np.array([r["design_seconds [s]"] for r in rows]),
+                        errors=failed)

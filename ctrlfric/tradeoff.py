@@ -10,11 +10,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .batch import sweep_records
 from .config import get
-from .design import design_rest_to_rest
 from .export import Tabular
+from .parallel import map_sweep
 from .plots import tradeoff_plot
-from .progress import progress_bar
 from .robust import RangeRobustness
 from .sweep import residual_energy_sweep
 from .validation import sample_count
@@ -78,10 +78,15 @@ class RobustTradeoff(Tabular):
         return tradeoff_plot(self, ax=ax)
 
 
+def _worst_case_energy(args):
+    design, parameter, factors = args
+    return residual_energy_sweep(design, parameter, factors, progress=False)[1]
+
+
 def robust_tradeoff(sys, final_state, *, umax, friction=None, positive=False,
                     parameter="k", factors=(0.8, 0.9, 1.1, 1.2),
                     tolerances=(0.05, 0.02, 0.01, 0.005), num_samples=None,
-                    progress=None):
+                    progress=None, executor=None):
     """Compare range-robust designs of several tolerances with the sensitivity design.
 
     Parameters
@@ -101,6 +106,8 @@ def robust_tradeoff(sys, final_state, *, umax, friction=None, positive=False,
     progress : bool or None
         Progress bar over the designs (:mod:`ctrlfric.progress`): None on a
         terminal or in a notebook, True always, False never.
+    executor : concurrent.futures.Executor or dask.distributed.Client, optional
+        Where the designs and their simulations run (:func:`ctrlfric.design_sweep`).
 
     Returns
     -------
@@ -122,16 +129,16 @@ def robust_tradeoff(sys, final_state, *, umax, friction=None, positive=False,
     specs = [("regular", {}), (f"sensitivity ({parameter})", {"desensitize": parameter})]
     specs += [(f"range tol={tol:g}",
                {"robust": RangeRobustness(parameter, tuple(factors), tol)}) for tol in tolerances]
-    designs, energies = [], []
-    with progress_bar(len(specs), "robust trade-off", progress) as bar:
-        for _, extra in specs:
-            design = design_rest_to_rest(sys, final_state, **kw, **extra)
-            designs.append(design)
-            energies.append(residual_energy_sweep(design, parameter, factors,
-                                                  progress=False)[1])
-            bar.update(1)
+    rows = sweep_records(sys, [{"final_state": final_state, **extra} for _, extra in specs],
+                         executor=executor, progress=progress, keep_results=True, **kw)
+    for row in rows:
+        if row["exception"] is not None:  # the trade-off needs every design
+            raise row["exception"]
+    designs = [row["result"] for row in rows]
+    energies = np.array(map_sweep(_worst_case_energy,
+                                  [(d, parameter, tuple(factors)) for d in designs],
+                                  executor=executor, progress=False))
     labels = [label for label, _ in specs]
-    energies = np.array(energies)
     return RobustTradeoff(labels=labels, tf=np.array([d.tf for d in designs]),
                           worst_energy=energies.max(axis=1), energies=energies,
                           factors=np.asarray(factors, float), designs=designs)
