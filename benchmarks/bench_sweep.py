@@ -44,7 +44,7 @@ def main():
     print(f"# {time.strftime('%Y-%m-%d %H:%M')} on {platform.node()} "
           f"({platform.machine()}, {len(__import__('os').sched_getaffinity(0))} cores), "
           f"{args.designs} positive-pulse designs of the paper's two-mass plant")
-    print(f"{'N':>4} {'path':<28} {'workers':>7} {'s':>7} {'designs/s':>9} "
+    print(f"{'N':>4} {'path':<32} {'workers':>7} {'s':>7} {'designs/s':>9} "
           f"{'overhead ms':>11}")
     cf.design_sweep(ex.sys, {"distance": distances[:2]}, num_samples=50, **kw)  # imports
     for N in args.samples:
@@ -81,7 +81,7 @@ def main():
                          (t - t_serial) / args.designs if workers == 1 else None))
         for path, workers, t, overhead in rows:
             extra = f"{1e3 * overhead:>11.1f}" if overhead is not None else f"{'-':>11}"
-            print(f"{N:>4} {path:<28} {workers:>7} {t:>7.2f} {args.designs / t:>9.1f} {extra}")
+            print(f"{N:>4} {path:<32} {workers:>7} {t:>7.2f} {args.designs / t:>9.1f} {extra}")
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                       dashboard_address=None, silence_logs=50) as cluster, \
             Client(cluster) as client:

@@ -74,3 +74,34 @@ pd.DataFrame(rows, columns=["method", "t_f [s]", "solve [s]", "residual energy [
 # minimum time the terminal-constrained NLP of python-control has (almost) no
 # feasible interior, so its solver may fail there and needs extra time to
 # succeed; the LP finds the minimum time and its exact switch times directly.
+
+# %% [markdown]
+# ## Against CasADi + IPOPT on the paper's cases
+#
+# The tool most users would pick instead of an LP is a nonlinear programming
+# toolkit.  `benchmarks/bench_casadi.py` solves the paper's five cases
+# (Figures 3-9) with CasADi + IPOPT as the same problem ctrlfric solves:
+# `N` piecewise-constant inputs, the frictional velocity at least `eps` at the
+# samples (friction the constant bias `f_c`), the first input above `f_s`,
+# the input bounds, minimum `t_f`.  CasADi gets the usual formulation: free
+# final time by time scaling, RK4 multiple shooting, IPOPT started from the
+# rigid-body bang-bang input and trajectory.  ctrlfric's column includes its
+# verification; its bracket is certified (the LP is infeasible at the lower
+# end).  "global" means IPOPT's `t_f` agrees with ctrlfric's certified
+# minimum to `1e-4`.
+#
+# The table below is the stored output of one run (its first line gives the
+# date and the machine), not a run at build time:
+#
+# ```{literalinclude} ../benchmarks/results/casadi_2026-12-15.txt
+# :language: text
+# ```
+#
+# On this run IPOPT, from a good initial guess, found the global optimum in
+# 8 of the 10 cases, 5 to 120 times slower than ctrlfric; at `N = 400` it
+# stopped in a local optimum 4.3 % slower for the 10 cm bipolar move, and
+# reported the 1 mm positive-pulse problem infeasible.  (Where it agrees,
+# its `t_f` can lie a few `1e-7` below ctrlfric's bracket: RK4 integrates
+# the dynamics slightly differently from the exact zero-order hold.)  The LP
+# has no local optima, and its certificate says how close to the minimum the
+# answer is.
