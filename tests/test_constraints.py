@@ -188,3 +188,22 @@ def test_fixed_time_below_the_minimum_is_infeasible(free):
                              umax=EX.umax, friction=EX.friction, num_samples=200)
     with pytest.raises(cf.CtrlfricError, match="objective must be one of"):
         cf.design_fixed_time(RIGID, [1, 0], 4.0, umax=1, objective="time")
+
+
+def test_cuts_during_the_search_give_the_minimum_of_cuts_after_it(free, monkeypatch):
+    """Cuts taken from reach solutions during the search (the fast path) and cuts taken
+    only from certified solutions (the search started again) bracket the same minimum."""
+    import ctrlfric.design as design
+
+    stretch = np.abs(free.states[1] - free.states[0]).max()
+    limits = [cf.deflection_limit(0, 1, 0.6 * stretch)]
+    target = cf.rigid_translation(EX.sys, 0.01)
+    kw = dict(umax=EX.umax, friction=EX.friction, num_samples=200, constraints=limits)
+    early = cf.design_rest_to_rest(EX.sys, target, **kw)
+    monkeypatch.setattr(design, "EARLY_CUT_BAND", -1.0)      # never during the search
+    late = cf.design_rest_to_rest(EX.sys, target, **kw)
+    assert early.success and late.success and early.cut_rounds >= 1
+    assert early.tf_certified and late.tf_certified
+    # each minimum lies in the other's bracket (to the bracket width, 1e-7 t_f)
+    assert early.tf_lower <= late.tf * (1 + 2e-7) and late.tf_lower <= early.tf * (1 + 2e-7)
+    assert early.lp_solves <= late.lp_solves
