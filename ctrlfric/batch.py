@@ -15,7 +15,6 @@ import time
 import traceback
 import warnings
 
-import control as ct
 import numpy as np
 
 from .design import design_rest_to_rest, rigid_translation
@@ -23,8 +22,11 @@ from .exceptions import CtrlfricError
 from .export import require_pandas
 from .friction import Friction
 from .parallel import map_sweep
+from .pickling import register as _pickle_statespace
 from .plant import chain_from_statespace
 from .regions import classify_region
+
+_pickle_statespace()  # plants and results travel to and from worker processes
 
 __all__ = ["design_sweep", "sweep_records", "sweep_grid", "run_case", "SWEEP_COLUMNS"]
 
@@ -71,31 +73,6 @@ def sweep_grid(**axes):
             raise CtrlfricError(f"the axis {name!r} has no values")
         values.append(v)
     return [dict(zip(names, combo, strict=True)) for combo in itertools.product(*values)]
-
-
-class PortablePlant:
-    """A ``control.StateSpace`` as plain arrays, so that it pickles to a worker process.
-
-    (python-control's ``StateSpace`` holds a lambda and does not pickle.)
-    ``statespace()`` builds it again on the worker.
-    """
-
-    def __init__(self, sys):
-        self.matrices = tuple(np.asarray(m, float) for m in (sys.A, sys.B, sys.C, sys.D))
-        self.labels = dict(states=list(sys.state_labels), inputs=list(sys.input_labels),
-                           outputs=list(sys.output_labels), name=sys.name)
-
-    def statespace(self):
-        return ct.ss(*self.matrices, **self.labels)
-
-
-def _portable(sys):
-    """``sys`` in a form that pickles (a chain stays a chain)."""
-    if hasattr(sys, "statespace"):
-        return sys
-    if isinstance(sys, ct.StateSpace):
-        return PortablePlant(sys)
-    return sys  # let the design refuse it with its own message
 
 
 def _case_design(sys, case, common):
@@ -192,8 +169,7 @@ def sweep_records(sys, cases, *, executor=None, progress=None, keep_results=Fals
     for c in cases:
         if not ({"distance", "final_state"} & (set(c) | set(common))):
             raise CtrlfricError(f"case {c} has neither 'distance' nor 'final_state'")
-    portable = _portable(sys)
-    return map_sweep(run_case, [(portable, c, common, keep_results) for c in cases],
+    return map_sweep(run_case, [(sys, c, common, keep_results) for c in cases],
                      executor=executor, progress=progress, label="design sweep")
 
 

@@ -147,3 +147,22 @@ def test_a_worker_killed_mid_sweep_loses_nothing(paper, cluster):
     assert killed and "table" in out
     _same(serial, out["table"])
     client.wait_for_workers(2, timeout=60)   # the nanny restarted the worker
+
+
+def test_results_and_studies_travel_through_a_process_pool():
+    """control.StateSpace does not pickle by itself; ctrlfric registers a reducer."""
+    import pickle
+
+    sys = cf.mass_spring_chain([1.0, 1.0], 1.0)
+    back = pickle.loads(pickle.dumps(sys))
+    assert np.array_equal(back.A, sys.A) and back.state_labels == sys.state_labels
+    kw = dict(umax=1, tolerances=(0.05,), num_samples=60, progress=False)
+    serial = cf.robust_tradeoff(sys, [1, 1, 0, 0], **kw)
+    with ProcessPoolExecutor(2) as pool:
+        table = cf.design_sweep(sys, [{"final_state": [1, 1, 0, 0]}], umax=1, num_samples=60,
+                                keep_results=True, executor=pool, progress=False)
+        pooled = cf.robust_tradeoff(sys, [1, 1, 0, 0], executor=pool, **kw)
+    res = table["result"][0]
+    assert isinstance(res, cf.DesignResult) and res.success and res.tf == table["tf [s]"][0]
+    assert np.array_equal(pooled.tf, serial.tf)
+    assert np.array_equal(pooled.energies, serial.energies)
