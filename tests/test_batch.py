@@ -124,27 +124,32 @@ def test_dask_local_cluster_gives_the_serial_table(paper, cluster):
 
 def test_a_worker_killed_mid_sweep_loses_nothing(paper, cluster):
     _, client = cluster
-    cases = cf.sweep_grid(distance=np.geomspace(1e-3, 0.1, 12), positive=[False, True])
+    cases = cf.sweep_grid(distance=np.geomspace(1e-3, 0.1, 18), positive=[False, True])
     kw = dict(umax=paper.umax, friction=paper.friction, num_samples=200, progress=False)
     serial = cf.design_sweep(paper.sys, cases, **kw)
     pids = list(client.run(os.getpid).values())
     killed = []
 
     def kill_one():
-        time.sleep(0.5)           # the sweep is under way
+        time.sleep(0.3)           # the sweep is under way
         os.kill(pids[0], signal.SIGKILL)
-        killed.append(pids[0])
+        killed.append(time.perf_counter())
 
     killer = threading.Thread(target=kill_one)
     out = {}
-    sweep = threading.Thread(target=lambda: out.setdefault(
-        "table", cf.design_sweep(paper.sys, cases, executor=client, **kw)))
+
+    def run():
+        out["table"] = cf.design_sweep(paper.sys, cases, executor=client, **kw)
+        out["done"] = time.perf_counter()
+
+    sweep = threading.Thread(target=run)
     killer.start()
     sweep.start()
     sweep.join(timeout=300)
     killer.join()
     assert not sweep.is_alive(), "the sweep hangs after a worker died"
     assert killed and "table" in out
+    assert killed[0] < out["done"], "the worker died after the sweep: nothing was tested"
     _same(serial, out["table"])
     client.wait_for_workers(2, timeout=60)   # the nanny restarted the worker
 
