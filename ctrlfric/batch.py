@@ -28,7 +28,7 @@ from .regions import classify_region
 
 _pickle_statespace()  # plants and results travel to and from worker processes
 
-__all__ = ["design_sweep", "sweep_records", "sweep_grid", "run_case", "SWEEP_COLUMNS"]
+__all__ = ["design_sweep", "sweep_records", "designs_of", "sweep_grid", "run_case", "SWEEP_COLUMNS"]
 
 #: columns every row has after the case's own (units in brackets)
 SWEEP_COLUMNS = ("tf [s]", "switch_times [s]", "pulse_widths [s]", "pulses", "region",
@@ -145,8 +145,7 @@ def run_case(payload):
         else:
             row, error = _row_of(res), None
     row["warnings"] = "; ".join(dict.fromkeys(str(w.message).splitlines()[0] for w in caught))
-    row.setdefault("error", "")
-    row["error"] = row["error"] or ""
+    row["error"] = row.get("error") or ""
     out = {**case, **row}
     if keep:
         out["result"] = res
@@ -171,6 +170,36 @@ def sweep_records(sys, cases, *, executor=None, progress=None, keep_results=Fals
             raise CtrlfricError(f"case {c} has neither 'distance' nor 'final_state'")
     return map_sweep(run_case, [(sys, c, common, keep_results) for c in cases],
                      executor=executor, progress=progress, label="design sweep")
+
+
+def designs_of(rows):
+    """The :class:`~ctrlfric.DesignResult` of every row of a ``keep_results`` sweep.
+
+    For a study that needs every design: the first failed case's own
+    exception is raised again.
+
+    Parameters
+    ----------
+    rows : list of dict
+        :func:`sweep_records` with ``keep_results=True``.
+
+    Returns
+    -------
+    list of DesignResult
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> from ctrlfric.batch import designs_of, sweep_records
+    >>> rows = sweep_records(cf.mass_spring_chain([1.0], []), [{"distance": 1.0}], umax=1,
+    ...                      num_samples=40, keep_results=True, progress=False)
+    >>> [round(d.tf, 3) for d in designs_of(rows)]
+    [2.0]
+    """
+    for row in rows:
+        if row["exception"] is not None:
+            raise row["exception"]
+    return [row["result"] for row in rows]
 
 
 def design_sweep(sys, cases, *, executor=None, progress=None, keep_results=False, **common):

@@ -5,7 +5,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .baseline import rigid_body_pulse
-from .batch import sweep_records
+from .batch import designs_of, sweep_records
 from .design import rigid_translation
 from .energy import residual_energy
 from .export import Tabular
@@ -142,11 +142,7 @@ def compare_pulse_designs(example=None, distance=0.001, stiffness_error=0.2, *,
     rows = sweep_records(sys, [{"desensitize": des} for des in (None, "k")],
                          keep_results=True, progress=False, final_state=target, umax=ex.umax,
                          friction=ex.friction, positive=True, num_samples=num_samples)
-    for row in rows:
-        if row["exception"] is not None:
-            raise row["exception"]
-    designs = [row["result"] for row in rows]
-    bar = progress_bar(6, "pulse comparison", progress)
+    designs = designs_of(rows)
     if refined:
         lp_inputs = [refine(d).pulses for d in designs]
     else:  # the sampled equivalent inputs themselves
@@ -159,24 +155,25 @@ def compare_pulse_designs(example=None, distance=0.001, stiffness_error=0.2, *,
     vibration = np.zeros((3, 2))
     pos_err = np.zeros((3, 2))
     responses = []
-    for i, seq in enumerate(inputs):
-        row = []
-        padded = PulseSequence(np.r_[seq.breakpoints, horizon], np.r_[seq.amplitudes, 0.0])
-        for j, (_, factor) in enumerate(plants):
-            plant = chain.scaled("k", factor)
-            sim = simulate_friction(plant.statespace(), padded.breakpoints, padded.amplitudes,
-                                    ex.friction)
-            at_end = sim.time <= seq.tf + 1e-15
-            state_end = sim.states[:, np.flatnonzero(at_end)[-1]]
-            energy[i, j] = residual_energy(plant, state_end, target)
-            after = sim.time >= seq.tf
-            defl = sim.states[1, after] - sim.states[0, after]
-            vibration[i, j] = float(np.ptp(defl)) if defl.size else 0.0
-            pos_err[i, j] = float(np.max(np.abs(sim.final_state[:chain.nmasses] - distance)))
-            row.append(sim)
-            bar.update(1)
-        responses.append(row)
-    bar.close()
+    with progress_bar(len(inputs) * len(plants), "pulse comparison", progress) as bar:
+        for i, seq in enumerate(inputs):
+            row = []
+            padded = PulseSequence(np.r_[seq.breakpoints, horizon], np.r_[seq.amplitudes, 0.0])
+            for j, (_, factor) in enumerate(plants):
+                plant = chain.scaled("k", factor)
+                sim = simulate_friction(plant.statespace(), padded.breakpoints,
+                                        padded.amplitudes, ex.friction)
+                at_end = sim.time <= seq.tf + 1e-15
+                state_end = sim.states[:, np.flatnonzero(at_end)[-1]]
+                energy[i, j] = residual_energy(plant, state_end, target)
+                after = sim.time >= seq.tf
+                defl = sim.states[1, after] - sim.states[0, after]
+                vibration[i, j] = float(np.ptp(defl)) if defl.size else 0.0
+                pos_err[i, j] = float(np.max(np.abs(sim.final_state[:chain.nmasses]
+                                                    - distance)))
+                row.append(sim)
+                bar.update(1)
+            responses.append(row)
     return PulseComparison(names=names, inputs=inputs, plants=plants, residual_energy=energy,
                            residual_vibration=vibration, final_position_error=pos_err,
                            responses=responses, horizon=horizon, distance=distance,

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .batch import sweep_records
+from .batch import designs_of, sweep_records
 from .config import get
 from .export import Tabular
 from .parallel import map_sweep
@@ -131,10 +131,7 @@ def robust_tradeoff(sys, final_state, *, umax, friction=None, positive=False,
                {"robust": RangeRobustness(parameter, tuple(factors), tol)}) for tol in tolerances]
     rows = sweep_records(sys, [{"final_state": final_state, **extra} for _, extra in specs],
                          executor=executor, progress=progress, keep_results=True, **kw)
-    for row in rows:
-        if row["exception"] is not None:  # the trade-off needs every design
-            raise row["exception"]
-    designs = [row["result"] for row in rows]
+    designs = designs_of(rows)  # the trade-off needs every design
     energies = np.array(map_sweep(_worst_case_energy,
                                   [(d, parameter, tuple(factors)) for d in designs],
                                   executor=executor, progress=False))
