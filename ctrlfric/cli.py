@@ -20,6 +20,7 @@ from .chain import MassSpringChain
 from .design import design_rest_to_rest, rigid_translation
 from .exceptions import CtrlfricError, InfeasibleError, SolverError
 from .friction import Friction
+from .lpsolvers import SOLVERS
 from .paper import FIGURE_DESIGNS, two_mass_example
 from .progress import progress_bar
 from .switching import switching_map
@@ -162,8 +163,10 @@ def _parser():
                         "or a comma-separated list (Section 5)")
     d.add_argument("--order", type=int, default=1, choices=[1, 2],
                    help="sensitivity order with --desensitize")
-    d.add_argument("--solver", choices=["clarabel", "highs"], default=None,
-                   help="LP solver (default: config 'design.solver', clarabel)")
+    d.add_argument("--solver", choices=list(SOLVERS), default=None,
+                   help="LP solver: auto (condensed LP by HiGHS where the frictional body "
+                        "slides, banded LP by Clarabel where it sticks), clarabel or highs "
+                        "(default: config 'design.solver', auto)")
     d.add_argument("--refine", action=argparse.BooleanOptionalAction, default=True,
                    help="refine the switch times in continuous time (default: on)")
     d.add_argument("--refine-seconds", type=float, default=None, metavar="S",

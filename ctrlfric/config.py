@@ -25,7 +25,7 @@ __all__ = ["defaults", "reset_defaults", "use"]
 _BUILTIN = {
     # LP design
     "design.num_samples": 400,
-    "design.solver": "clarabel",  # or "highs" (scipy.optimize.linprog)
+    "design.solver": "auto",  # condensed HiGHS / banded Clarabel; or "clarabel", "highs"
     "design.tf_rtol": 1e-7,  # relative tolerance of the minimum-time search
     "design.velocity_epsilon": 1e-6,  # eps of Eq. (10), relative to d / t_f
     "design.breakaway_margin": 1e-6,  # eps of Eq. (11), relative to max|u|
@@ -108,7 +108,7 @@ def use(**overrides):
     ...     cf.config.defaults['design.solver']
     'highs'
     >>> cf.config.defaults['design.solver']
-    'clarabel'
+    'auto'
     """
     unknown = set(overrides) - set(_BUILTIN)
     if unknown:

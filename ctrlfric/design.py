@@ -177,8 +177,14 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
         ``0 <= u <= umax`` (Eq. 16).
     num_samples : int, optional
         ``N``; default ``config.defaults['design.num_samples']`` (400).
-    solver : {'clarabel', 'highs'}, optional
-        LP backend (:mod:`ctrlfric.lpsolvers`).
+    solver : {'auto', 'clarabel', 'highs'}, optional
+        LP backend.  ``'auto'`` (the default) solves each grid's LPs in the
+        paper's condensed form by HiGHS's warm-started dual simplex
+        (:mod:`ctrlfric.condensed`) while at most 200 sample rows are in play
+        (the body slides), and in the banded form by Clarabel's interior
+        point (:mod:`ctrlfric.lp`) where it sticks for long; ``'clarabel'``
+        and ``'highs'`` solve every LP banded (:mod:`ctrlfric.lpsolvers`).
+        ``DesignResult.solver`` names the backend of the design's LP.
     tf_rtol : float, optional
         Relative tolerance of the minimum-time search (default 1e-7; the
         final time then sits so close to the minimum that the interior-point
@@ -498,7 +504,8 @@ def _result(manoeuvre, augmentation, lp, search, settings, started, lp_solves, c
         augmented_states=manoeuvre.mirror(solution.states[nx:]), stuck=stuck,
         arriving=arriving, lp_solves=lp_solves, cut_rounds=cut_rounds,
         tf_certified=certified, design_seconds=design_seconds,
-        verify_seconds=_time.perf_counter() - checked, solver=solver or settings.solver,
+        verify_seconds=_time.perf_counter() - checked,
+        solver=solver or solution.backend or settings.solver,
         velocity_epsilon=lp.velocity_floor, constraints=constraints, objective=objective)
 
 

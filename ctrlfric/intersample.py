@@ -43,6 +43,42 @@ STUCK_DIP = 10.0
 SPREAD = (0.25, 0.5, 0.75)
 
 
+#: Taylor terms of the batched exponential (after scaling to a norm of at most 1/2:
+#: the remainder is below 0.5^18 / 18!, far below rounding)
+TAYLOR_TERMS = 18
+
+
+def expm_batch(M, taus):
+    """``expm(M tau)`` for every ``tau``, shape ``(len(taus), n, n)``.
+
+    Scaling and squaring with a Taylor series, batched over ``taus`` (one
+    :func:`scipy.linalg.expm` per value would cost a few hundred times more
+    on the few-hundred points a cut check refines).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> E = expm_batch(np.array([[0.0, 1.0], [-1.0, 0.0]]), [np.pi / 2])
+    >>> np.round(E[0], 12) + 0.0
+    array([[ 0.,  1.],
+           [-1.,  0.]])
+    """
+    M = np.asarray(M, float)
+    taus = np.asarray(taus, float)
+    norm = np.abs(M).sum(axis=1).max() * np.abs(taus)
+    squarings = np.maximum(0, np.ceil(np.log2(np.maximum(norm, 1e-300) / 0.5))).astype(int)
+    X = M[None] * (taus / 2.0 ** squarings)[:, None, None]
+    E = np.broadcast_to(np.eye(M.shape[0]), X.shape).copy()
+    term = E.copy()
+    for i in range(1, TAYLOR_TERMS + 1):
+        term = term @ X / i
+        E += term
+    for s in range(int(squarings.max(initial=0))):
+        more = squarings > s
+        E[more] = E[more] @ E[more]
+    return E
+
+
 def fastest_period(A):
     """Shortest natural period of ``A`` (inf when it has no oscillatory or fast mode).
 
@@ -127,17 +163,16 @@ class IntersampleGrid:
         return hit
 
     def row_at(self, dt, fraction):
-        """``(c, g)`` at ``tau = fraction dt`` (one matrix exponential, cached)."""
-        key = (float(dt), float(fraction))
-        hit = self._cache.get(key)
-        if hit is None:
-            n = self.B.size
-            E = expm(self._aug * (dt * fraction))
-            hit = (self.row @ E[:n, :n], self.row @ E[:n, n])
-            if len(self._cache) > 4096:
-                self._cache.clear()
-            self._cache[key] = hit
-        return hit
+        """``(c, g)`` at ``tau = fraction dt``."""
+        c, g = self.rows_at(dt, [fraction])
+        return c[0], g[0]
+
+    def rows_at(self, dt, fractions):
+        """``(c, g)`` at ``tau = f dt`` for every ``f`` in ``fractions``: shapes
+        ``(m, n)`` and ``(m,)`` (the exponentials batched, :func:`expm_batch`)."""
+        n = self.B.size
+        E = expm_batch(self._aug, dt * np.asarray(fractions, float))
+        return E[:, :n, :n].transpose(0, 2, 1) @ self.row, E[:, :n, n] @ self.row
 
     def minima(self, states, inputs, bias, dt, points):
         """Smallest output of every interval and where it is (fraction of ``dt``).
@@ -160,9 +195,12 @@ class IntersampleGrid:
         frac = (j + shift) / points
         best = V[j, cols].copy()
         guess = vb - 0.125 * (vc - va) ** 2 / np.where(inside, d2, 1.0)
-        for k in np.flatnonzero(inside & (guess < best)):
-            c, g = self.row_at(dt, frac[k])
-            best[k] = min(best[k], c @ states[:, k] + g * (inputs[k] - bias))
+        dips = np.flatnonzero(inside & (guess < best))
+        if dips.size:
+            c, g = self.rows_at(dt, frac[dips])
+            exact = (np.einsum("kn,nk->k", c, states[:, dips])
+                     + g * (np.asarray(inputs, float)[dips] - bias))
+            best[dips] = np.minimum(best[dips], exact)
         return best, np.where(inside, frac, j / points)
 
     def velocities(self, states, inputs, bias, dt, points):

@@ -57,12 +57,15 @@ import numpy as np
 import scipy.sparse as sp
 
 from .augmentation import NoAugmentation
+from .condensed import CondensedLP
 from .exceptions import InfeasibleError, SolverError
 from .intersample import CutSet, IntersampleGrid, points_per_interval
 from .lpsolvers import LinearProgram, SolverCache, solve_lp
 from .manoeuvre import input_span
+from .responses import condensed_final_response, implied_rows, propagate
 
-__all__ = ["RestToRestLP", "SampledSolution"]
+__all__ = ["RestToRestLP", "SampledSolution", "condensed_final_response", "implied_rows",
+           "propagate"]
 
 ELASTIC_PENALTY = 1e3
 #: the exact LP counts as solved when its slack sigma <= tol (scaled rows): above the
@@ -100,6 +103,9 @@ class SampledSolution:
     solver_status: str
     iterations: int
     dphi_dtf: float | None = None
+    #: the backend that solved it: 'highs-condensed' (:mod:`ctrlfric.condensed`),
+    #: 'clarabel' or 'highs' (the banded LP)
+    backend: str = ""
 
 
 class RestToRestLP:
@@ -150,6 +156,9 @@ class RestToRestLP:
     slew_rate : float, optional
         Largest ``|u_{k+1} - u_k|`` (:class:`ctrlfric.SlewRate`).
     """
+
+    #: the reach LP's penalty ``rho`` on the slack (both forms)
+    elastic_penalty = ELASTIC_PENALTY
 
     def __init__(self, plant, initial_state, final_state, umin, umax, *, coulomb=None,
                  static=None, time_scale, velocity_epsilon, breakaway_margin,
@@ -203,6 +212,7 @@ class RestToRestLP:
         self._continuous = ct.ss(plant.A, plant.B[:, None], np.eye(nx), np.zeros((nx, 1)))
         self._pattern = {}
         self._solvers = SolverCache()
+        self._condensed = None
         self.intersample = IntersampleGrid(plant.A, plant.B, plant.velocity_index)
         self.bound_grids = [IntersampleGrid(plant.A, plant.B, row=c)
                             for c, _, _ in self.state_bounds]
@@ -263,60 +273,80 @@ class RestToRestLP:
         """``r = max |c_i D_i|`` of state bound ``b``: its rows are divided by it."""
         return float(np.max(np.abs(self.state_bounds[b][0] * self.state_scale)))
 
-    def _cut_rows(self, tf, N, nvar):
-        """Elastic inequality rows ``A x <= b`` beyond the paper's (scaled), or None.
+    def cut_terms(self, tf, N, keys=False):
+        """The cut rows at ``N`` as ``state_coef . z_k + input_coef w_k + sigma >= bound``.
 
-        State bounds at the samples, slew-rate rows, and the cuts at ``N``:
-        intersample velocity, breakaway, state bounds between samples.
+        Intersample velocity, breakaway and state bounds between samples (scaled
+        coordinates ``z = x / D``, ``w = u / max|u|``); elastic like the final rows: a
+        cut may be missed by the slack ``sigma``, so the reach LP always has an answer
+        and the exact LP (``sigma = 0``) enforces every cut.
+
+        Returns
+        -------
+        k : ndarray of int, shape (m,)
+            Sample of each row (0: the initial state, a constant).
+        state_coef : ndarray, shape (m, nstates)
+        input_coef, bound : ndarray, shape (m,)
+        keys : list of tuple
+            With ``keys=True``: what each row is, ``('velocity', k, fraction)``,
+            ``('breakaway', k)`` or ``('bound', b, k, fraction, side)``.
         """
-        cuts = self.cuts.get(N)
-        if not (cuts or self.state_bounds or self.slew_rate is not None):
-            return None
-        plant, V, D, s = self.plant, self.tracked, self.state_scale, self.input_scale
-        nv, nz = V.size, V.size * N
-        z0 = self.x0 / D
+        cuts = self.cuts.get(N) or CutSet(0)
+        plant, D, s = self.plant, self.state_scale, self.input_scale
         vel = plant.velocity_index
-        rows, cols, vals, rhs = [], [], [], []
-
-        def add(k, state_coef, input_coef, bound):
-            # state_coef . z_k + input_coef w_k >= bound, written as -(...) <= -bound
-            r = len(rhs)
-            const = 0.0
-            if k == 0:
-                const = state_coef @ z0
-            else:
-                rows.extend([r] * nv)
-                cols.extend((k - 1) * nv + np.arange(nv))
-                vals.extend(-state_coef[V])
-            rows.append(r)
-            cols.append(nz + k)
-            vals.append(-input_coef)
-            rhs.append(const - bound)
-
+        terms, names = [], []
         fc = self.coulomb or 0.0
-        cuts = cuts or CutSet(0)
         Dv, floor = D[vel], self.velocity_floor
-        for k, fraction in sorted(cuts.velocity):  # v >= eps
-            c, g = self.intersample.row_at(tf / N, fraction)
-            add(k, c * D / Dv, g * s / Dv, (g * self.coulomb + floor) / Dv)
+        velocity = sorted(cuts.velocity)  # v >= eps
+        if velocity:
+            C, G = self.intersample.rows_at(tf / N, [f for _, f in velocity])
+            for (k, fraction), c, g in zip(velocity, C, G, strict=True):
+                terms.append((k, c * D / Dv, g * s / Dv, (g * self.coulomb + floor) / Dv))
+                names.append(("velocity", k, fraction))
         for k in sorted(cuts.breakaway):
-            add(k, plant.A[vel] * D / (plant.input_gain * s), 1.0, self.breakaway_force / s)
+            terms.append((k, plant.A[vel] * D / (plant.input_gain * s), 1.0,
+                          self.breakaway_force / s))
+            names.append(("breakaway", k))
         for b, k, fraction in sorted(cuts.bounds):  # lower <= c . x(t_k + tau) <= upper
             _, lo, hi = self.state_bounds[b]
             r = self.bound_scale(b)
             c, g = self.bound_grids[b].row_at(tf / N, fraction)
             if np.isfinite(lo):
-                add(k, c * D / r, g * s / r, (lo + g * fc) / r)
+                terms.append((k, c * D / r, g * s / r, (lo + g * fc) / r))
+                names.append(("bound", b, k, fraction, -1))
             if np.isfinite(hi):
-                add(k, -c * D / r, -g * s / r, -(hi + g * fc) / r)
-        # elastic like the final rows: a cut may be missed by the slack sigma, so the
-        # reach LP always has an answer and the exact LP (sigma = 0) enforces every cut
-        m = len(rhs)
-        rows.extend(range(m))
-        cols.extend([nz + N + 1] * m)
-        vals.extend([-1.0] * m)
+                terms.append((k, -c * D / r, -g * s / r, -(hi + g * fc) / r))
+                names.append(("bound", b, k, fraction, 1))
+        n = plant.nstates
+        if terms:
+            k, state_coef, input_coef, bound = zip(*terms, strict=True)
+            out = (np.asarray(k, int), np.asarray(state_coef, float).reshape(-1, n),
+                   np.asarray(input_coef, float), np.asarray(bound, float))
+        else:
+            out = np.zeros(0, int), np.zeros((0, n)), np.zeros(0), np.zeros(0)
+        return out + (names,) if keys else out
+
+    def _cut_rows(self, tf, N, nvar):
+        """Elastic inequality rows ``A x <= b`` beyond the paper's (scaled), or None.
+
+        The cuts at ``N`` (:meth:`cut_terms`), the state bounds at the samples
+        and the slew-rate rows, on the banded LP's variables.
+        """
+        if not (self.cuts.get(N) or self.state_bounds or self.slew_rate is not None):
+            return None
+        V, D = self.tracked, self.state_scale
+        nv, nz = V.size, V.size * N
+        k, state_coef, input_coef, bound = self.cut_terms(tf, N)
+        m = k.size
+        # state_coef . z_k + input_coef w_k + sigma >= bound, written as -(...) <= -bound
+        inner = np.flatnonzero(k > 0)
+        rows = np.r_[np.repeat(inner, nv), np.arange(m), np.arange(m)]
+        cols = np.r_[((k[inner] - 1)[:, None] * nv + np.arange(nv)).ravel(), nz + k,
+                     np.full(m, nz + N + 1)]
+        vals = np.r_[-state_coef[inner][:, V].ravel(), -input_coef, -np.ones(m)]
+        const = np.where(k == 0, state_coef @ (self.x0 / D), 0.0)
         A = sp.csr_matrix((vals, (rows, cols)), shape=(m, nvar))
-        blocks, rhs = [A], [np.asarray(rhs, float)]
+        blocks, rhs = [A], [const - bound]
         for block, bound in self._path_rows(N, nvar):
             blocks.append(block)
             rhs.append(bound)
@@ -439,7 +469,6 @@ class RestToRestLP:
         Avv = As[np.ix_(V, V)]
         rows, cols = self._dynamics_pattern(N)
         data = np.concatenate([np.ones(nz), np.tile(-Avv.ravel(), N - 1), np.tile(-Bs[V], N)])
-        A_dyn = sp.csr_matrix((data, (rows, cols)), shape=(nz, nvar))
         b_dyn = np.tile(bias[V], N)
         b_dyn[:nv] += As[V] @ z0
         F, h, used = self._final_rows(As, Bs, bias, z0, zf, N, nvar, used=final_rows)
@@ -469,20 +498,25 @@ class RestToRestLP:
         delta = (zf - z0)[fixed]
         nf = fixed.size
         fr = np.arange(nf)
-        alpha_col = sp.csr_matrix((-delta, (fr, np.full(nf, nz + N))), shape=(nf, nvar))
-        A_fin = sp.hstack([F + alpha_col, -sp.identity(nf)], format="csr")
-        A_eq = sp.vstack([sp.hstack([A_dyn, sp.csr_matrix((nz, nf))]), A_fin], format="csr")
+        ncol = nvar + nf
+        Fc = F.tocoo()
+        A_eq = _from_triplets([(rows, cols, data), (nz + Fc.row, Fc.col, Fc.data),
+                               (nz + fr, np.full(nf, nz + N), -delta),
+                               (nz + fr, nvar + fr, -np.ones(nf))], nz + nf, ncol)
         b_eq = np.concatenate([b_dyn, z0[fixed] - h])
-        sigma_col = sp.csr_matrix((-np.ones(nf), (fr, np.full(nf, nz + N + 1))), shape=(nf, nvar))
-        ident = sp.identity(nf, format="csr")
-        A_ub = sp.vstack([sp.hstack([sigma_col, ident]), sp.hstack([sigma_col, -ident])],
-                         format="csr")
-        b_ub = np.concatenate([box, box])
+        # |e| <= sigma + box: e - sigma <= box and -e - sigma <= box
+        parts = [(np.r_[fr, fr], np.r_[np.full(nf, nz + N + 1), nvar + fr],
+                  np.r_[-np.ones(nf), np.ones(nf)]),
+                 (nf + np.r_[fr, fr], np.r_[np.full(nf, nz + N + 1), nvar + fr],
+                  -np.ones(2 * nf))]
+        b_ub = [box, box]
         cut = self._cut_rows(tf, N, nvar)
         if cut is not None:
-            A_ub = sp.vstack([A_ub, sp.hstack([cut[0], sp.csr_matrix((cut[0].shape[0], nf))])],
-                             format="csr")
-            b_ub = np.concatenate([b_ub, cut[1]])
+            Cc = cut[0].tocoo()
+            parts.append((2 * nf + Cc.row, Cc.col, Cc.data))
+            b_ub.append(cut[1])
+        b_ub = np.concatenate(b_ub)
+        A_ub = _from_triplets(parts, b_ub.size, ncol)
         lb = np.concatenate([lb, np.full(nf, -np.inf)])
         ub = np.concatenate([ub, np.full(nf, np.inf)])
         c = np.zeros(nvar + nf)
@@ -510,27 +544,53 @@ class RestToRestLP:
         SolverError
             The solver failed (numerical trouble).
         """
-        lp = self.build(tf, N, exact=exact)
         solver = self.solver if solver is None else solver
+        if solver == "auto":
+            sol = self._solve_condensed(tf, N, exact, derivative, time_limit)
+            if sol is not None:
+                return sol
+            solver = "clarabel"  # too many rows in play, or the simplex failed: banded
+        lp = self.build(tf, N, exact=exact)
         out = solve_lp(lp, solver, self.exact_tol if exact else self.tol, polish=exact,
                        cache=self._solvers, time_limit=time_limit)
         if out.status == "infeasible":
-            what = "reach the final state" if exact else "keep the frictional velocity positive"
-            if self.state_bounds or self.slew_rate is not None:
-                what += " within the state bounds and slew rate"
-            raise InfeasibleError(f"the sampled LP cannot {what} at t_f = {tf:.6g} s "
-                                  f"with N = {N} ({out.message})")
+            raise self._infeasible(tf, N, exact, out.message)
         if out.status != "optimal":
             advice = "try solver='highs' or" if solver != "highs" else "try"
             raise SolverError(f"the LP solver {solver!r} failed at t_f = {tf:.6g} s, "
                               f"N = {N}: {out.message}; {advice} a different num_samples")
         sol = self.solution(out.x, tf, N, exact, out.message, out.iterations)
+        sol.backend = solver
         if derivative and not exact and out.marginals_eq is not None:
             sol.dphi_dtf = self._value_derivative(lp, out, tf, N)
         return sol
 
+    def _solve_condensed(self, tf, N, exact, derivative, time_limit):
+        """The LP in condensed form by HiGHS (:mod:`ctrlfric.condensed`), or None where
+        the banded form is the better one."""
+        if self._condensed is None:
+            self._condensed = CondensedLP(self)
+        out = self._condensed.solve(tf, N, exact=exact, derivative=derivative,
+                                    time_limit=time_limit)
+        if out is None:
+            return None
+        status, x, z, iterations, dphi = out
+        if status == "infeasible":
+            raise self._infeasible(tf, N, exact, "HiGHS: infeasible")
+        sol = self._sampled(tf, N, exact, x[:N], z, x[N], x[N + 1], "HiGHS: optimal",
+                            iterations)
+        sol.backend, sol.dphi_dtf = "highs-condensed", dphi
+        return sol
+
+    def _infeasible(self, tf, N, exact, message):
+        what = "reach the final state" if exact else "keep the frictional velocity positive"
+        if self.state_bounds or self.slew_rate is not None:
+            what += " within the state bounds and slew rate"
+        return InfeasibleError(f"the sampled LP cannot {what} at t_f = {tf:.6g} s "
+                               f"with N = {N} ({message})")
+
     def solution(self, x, tf, N, exact, status="", iterations=0):
-        """The :class:`SampledSolution` of the LP's variables ``x`` at ``tf``.
+        """The :class:`SampledSolution` of the banded LP's variables ``x`` at ``tf``.
 
         Raises
         ------
@@ -540,13 +600,6 @@ class RestToRestLP:
         """
         nv = self.tracked.size
         nz = nv * N
-        alpha, sigma = x[nz + N], x[nz + N + 1]
-        if exact and sigma > EXACT_TOLERANCE:
-            err = InfeasibleError(f"the sampled LP cannot reach the final state at "
-                                  f"t_f = {tf:.6g} s with N = {N} (it misses it by "
-                                  f"{sigma:.2g} in scaled units)")
-            err.slack = float(sigma)
-            raise err
         u = x[nz:nz + N]
         z = np.empty((self.plant.nstates, N + 1))
         z[:, 0] = self.x0 / self.state_scale
@@ -554,6 +607,16 @@ class RestToRestLP:
         if self.condensed.size:
             As, Bs, bias = self._scaled_model(tf, N)
             z[self.condensed] = propagate(As, Bs, bias, z[:, 0], u)[self.condensed]
+        return self._sampled(tf, N, exact, u, z, x[nz + N], x[nz + N + 1], status, iterations)
+
+    def _sampled(self, tf, N, exact, u, z, alpha, sigma, status, iterations):
+        """The :class:`SampledSolution` of scaled inputs ``u`` and states ``z``."""
+        if exact and sigma > EXACT_TOLERANCE:
+            err = InfeasibleError(f"the sampled LP cannot reach the final state at "
+                                  f"t_f = {tf:.6g} s with N = {N} (it misses it by "
+                                  f"{sigma:.2g} in scaled units)")
+            err.slack = float(sigma)
+            raise err
         states = z * self.state_scale[:, None]
         states[:, 0] = self.x0
         inputs = u * self.input_scale
@@ -583,6 +646,12 @@ class RestToRestLP:
         d_eq = ((moved.A_eq @ x - moved.b_eq) - (lp.A_eq @ x - lp.b_eq)) / step
         d_ub = ((moved.A_ub @ x - moved.b_ub) - (lp.A_ub @ x - lp.b_ub)) / step
         return float(out.marginals_eq @ d_eq + out.marginals_ub @ d_ub)
+
+
+def _from_triplets(parts, nrows, ncols):
+    """CSR matrix of the COO parts ``(rows, cols, values)`` (one conversion, no stacking)."""
+    rows, cols, vals = (np.concatenate([np.asarray(p[i]) for p in parts]) for i in range(3))
+    return sp.csr_matrix((vals, (rows, cols)), shape=(nrows, ncols))
 
 
 def tracked_states(A, velocity_index, also=()):
@@ -621,120 +690,3 @@ def tracked_states(A, velocity_index, also=()):
             break
         tracked = grown
     return np.flatnonzero(tracked), np.flatnonzero(~tracked)
-
-
-def implied_rows(G, offsets, candidates, rtol=1e-8):
-    """Final conditions that the others imply (dependent and consistent rows).
-
-    The final conditions are ``G[i] @ u + offsets[i, 0] = alpha offsets[i, 1]``
-    for every ``alpha``.  A candidate row is implied when it is a combination
-    of the rows kept before it, constants included (to ``rtol`` of the
-    largest row).  For example the centre-of-mass velocity sensitivity to a
-    mass vanishes with the final momentum, and the rigid-body sensitivity to
-    a spring is identically zero (the redundancy of Eqs. 19-20).  Dependent
-    rows with inconsistent constants are kept: the LP then reports the
-    target unreachable.
-
-    Parameters
-    ----------
-    G : ndarray, shape (m, N)
-        Rows of the final conditions over the inputs.
-    offsets : ndarray, shape (m, 2)
-        Their constant and ``alpha`` coefficients.
-    candidates : ndarray of bool, shape (m,)
-        Rows that may be dropped (the others are always kept).
-    rtol : float
-        Relative tolerance of the dependence test.
-
-    Returns
-    -------
-    ndarray of bool
-        True for the rows to drop.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> G = np.array([[1.0, 0.0], [0.0, 1.0], [2.0, 2.0]])
-    >>> implied_rows(G, np.zeros((3, 2)), np.array([False, False, True]))
-    array([False, False,  True])
-    """
-    M = np.hstack([G, offsets])
-    scale = max(np.abs(M).max(), np.finfo(float).tiny)
-    drop = np.zeros(G.shape[0], dtype=bool)
-    order = np.r_[np.flatnonzero(~candidates), np.flatnonzero(candidates)]
-    for pos, i in enumerate(order):
-        if not candidates[i]:
-            continue
-        kept = [j for j in order[:pos] if not drop[j]]
-        if kept:
-            basis = M[kept].T
-            w = np.linalg.lstsq(basis, M[i], rcond=None)[0]
-            residual = M[i] - basis @ w
-        else:
-            residual = M[i]
-        drop[i] = np.abs(residual).max() <= rtol * scale
-    return drop
-
-
-def condensed_final_response(Ad, Bd, bias, z0, N, rows):
-    """Final value of selected states as a linear function of the inputs.
-
-    For ``z_{k+1} = Ad z_k + Bd u_k + bias`` from ``z0``, the states ``rows``
-    at step ``N`` are ``G @ u + h`` with ``G[:, k] = E Ad^(N-1-k) Bd`` and
-    ``h = E (Ad^N z0 + sum_k Ad^(N-1-k) bias)``, ``E`` the row selection.
-
-    Parameters
-    ----------
-    Ad, Bd, bias, z0 : ndarray
-        Discrete model (``Bd`` and ``bias`` of shape ``(n,)``) and initial state.
-    N : int
-        Number of steps.
-    rows : ndarray of int
-        Selected states.
-
-    Returns
-    -------
-    G : ndarray, shape (len(rows), N)
-    h : ndarray, shape (len(rows),)
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> G, h = condensed_final_response(np.eye(1), np.ones(1), np.zeros(1), np.zeros(1), 3, [0])
-    >>> G, h
-    (array([[1., 1., 1.]]), array([0.]))
-    """
-    n = Ad.shape[0]
-    # E Ad^j for j = q B + i from powers Ad^i (i < B) and E Ad^(q B): about 2 sqrt(N)
-    # small matrix products instead of N
-    B = max(1, min(N, int(np.sqrt(N))))
-    powers = np.empty((B, n, n))
-    powers[0] = np.eye(n)
-    for i in range(1, B):
-        powers[i] = powers[i - 1] @ Ad
-    step = powers[-1] @ Ad
-    blocks = np.empty((N // B + 1, len(rows), n))
-    blocks[0] = np.eye(n)[np.asarray(rows)]
-    for q in range(1, blocks.shape[0]):
-        blocks[q] = blocks[q - 1] @ step
-    ends = np.einsum("qrn,in->qir", blocks, powers @ Bd).reshape(-1, len(rows))[:N]
-    drift = np.einsum("qrn,in->qir", blocks, powers @ bias).reshape(-1, len(rows))[:N]
-    G = ends[::-1].T  # column k holds E Ad^(N-1-k) Bd
-    final = blocks[N // B] @ powers[N % B] @ z0
-    return np.ascontiguousarray(G), drift.sum(axis=0) + final
-
-
-def propagate(Ad, Bd, bias, z0, u):
-    """States ``z_0..z_N`` of ``z_{k+1} = Ad z_k + Bd u_k + bias``.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> propagate(np.eye(1), np.ones(1), np.zeros(1), np.zeros(1), [1.0, 2.0])
-    array([[0., 1., 3.]])
-    """
-    z = np.empty((Ad.shape[0], len(u) + 1))
-    z[:, 0] = z0
-    for k, uk in enumerate(u):
-        z[:, k + 1] = Ad @ z[:, k] + Bd * uk + bias
-    return z

@@ -26,7 +26,10 @@ from .exceptions import SolverError
 
 __all__ = ["LinearProgram", "LPOutcome", "SolverCache", "solve_lp", "SOLVERS"]
 
-SOLVERS = ("clarabel", "highs")
+#: names a design accepts: 'auto' is the condensed LP by HiGHS where few rows are in play
+#: (:mod:`ctrlfric.condensed`), else the banded LP by Clarabel; :func:`solve_lp` takes
+#: the banded backends
+SOLVERS = ("auto", "clarabel", "highs")
 
 
 @dataclass
@@ -90,18 +93,38 @@ def _same_pattern(p, q):
     return all(a.shape == b.shape and np.array_equal(a, b) for a, b in zip(p, q, strict=True))
 
 
+def _stack_rows(blocks, n):
+    """CSC matrix of row blocks: sparse matrices, or ``(columns, sign)`` for rows of the
+    identity (the bounds), assembled in one conversion."""
+    rows, cols, vals, offset = [], [], [], 0
+    for block in blocks:
+        if isinstance(block, tuple):
+            idx, sign = block
+            rows.append(offset + np.arange(idx.size))
+            cols.append(idx)
+            vals.append(np.full(idx.size, sign))
+            offset += idx.size
+        else:
+            coo = block.tocoo()
+            rows.append(offset + coo.row)
+            cols.append(coo.col)
+            vals.append(coo.data)
+            offset += block.shape[0]
+    return sp.csc_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                         shape=(offset, n))
+
+
 def _solve_clarabel(lp, tol, polish=True, cache=None):
     import clarabel
 
     n = lp.c.size
-    eye = sp.identity(n, format="csr")
     finite_ub = np.flatnonzero(np.isfinite(lp.ub))
     finite_lb = np.flatnonzero(np.isfinite(lp.lb))
     fixed = np.intersect1d(finite_ub, finite_lb)
     fixed = fixed[lp.ub[fixed] == lp.lb[fixed]]
     ub_only = np.setdiff1d(finite_ub, fixed)
     lb_only = np.setdiff1d(finite_lb, fixed)
-    A = sp.vstack([lp.A_eq, eye[fixed], lp.A_ub, eye[ub_only], -eye[lb_only]], format="csc")
+    A = _stack_rows([lp.A_eq, (fixed, 1.0), lp.A_ub, (ub_only, 1.0), (lb_only, -1.0)], n)
     b = np.concatenate([lp.b_eq, lp.ub[fixed], lp.b_ub, lp.ub[ub_only], -lp.lb[lb_only]])
     c = np.asarray(lp.c, float)
     nzero = lp.A_eq.shape[0] + fixed.size
@@ -194,8 +217,8 @@ def solve_lp(lp, solver="clarabel", tol=1e-9, polish=True, cache=None, time_limi
     SolverError
         Unknown solver name.
     """
-    if solver not in SOLVERS:
-        raise SolverError(f"unknown LP solver {solver!r}; choose one of {SOLVERS}")
+    if solver not in SOLVERS[1:]:
+        raise SolverError(f"unknown LP solver {solver!r}; choose one of {SOLVERS[1:]}")
     try:
         if solver == "clarabel":
             return _solve_clarabel(lp, tol, polish, cache)

@@ -53,7 +53,7 @@ def test_nested_overrides_and_reset():
         with cf.config.use(**{"design.solver": "highs"}):
             assert cf.config.get("design.num_samples") == 100
             assert cf.config.get("design.solver") == "highs"
-        assert cf.config.get("design.solver") == "clarabel"
+        assert cf.config.get("design.solver") == "auto"
     cf.config.defaults["design.num_samples"] = 50
     cf.config.reset_defaults()
     assert cf.config.defaults["design.num_samples"] == 400

@@ -92,8 +92,9 @@ def test_refined_paper_designs(paper_designs, two_mass, d, positive):
     target = cf.rigid_translation(res.sys, d)
     assert np.max(np.abs(sim.final_state[:2] - d)) < 1e-6 * d
     e_ref = cf.residual_energy(two_mass.chain, sim.final_state, target)
-    e_lp = cf.residual_energy(two_mass.chain, res.nonlinear_response.final_state, target)
-    assert e_ref < 1e-3 * e_lp  # orders of magnitude below the sampled input's
+    # at rest: the residual energy is below 1e-12 of the move's kinetic energy scale
+    scale = 0.5 * two_mass.chain.masses.sum() * (d / ref.tf) ** 2
+    assert e_ref < 1e-12 * scale
 
 
 def test_refined_positive_pulse_keeps_two_pulses(paper_designs):
