@@ -2,100 +2,161 @@
 
 The paper eliminates the states (Eqs. 7 and 12): with ``z_k = sum_{j<k}
 A_d^(k-1-j) B_d w_j + q_k`` every condition on the states is a row over the
-``N`` inputs alone.  The final conditions are then a handful of dense rows,
-and the conditions at every sample (the velocity floor of Eq. 10, the
-user's state bounds) are *generated*: the LP starts with the rows that were
-active at the last final time on the same grid, the inputs are propagated,
-and the rows they violate are added, until none is.  A relaxation's optimum
-that meets every row is the optimum of the whole LP, and a relaxation's
-reach value bounds the whole LP's from above, so a final time it rejects is
-rejected by the whole LP too.
+inputs.  Here the states are eliminated *within blocks* of ``K ~ sqrt(N)``
+samples: the states at the block boundaries (knots) stay variables, tied by
+``n`` continuity rows per knot, and a condition at sample ``k`` is a row over
+the knot before it and the at most ``K`` inputs since.  Rows then hold
+``K + n`` entries instead of up to ``N`` (the paper's form is ``K = N``),
+which keeps the simplex's basis sparse where many rows are active (a stuck
+phase holds the velocity at its floor for hundreds of samples).
 
-Where the frictional body slides the rows in play are few, and HiGHS's
-dual simplex (:mod:`highspy`) solves the LP in a few dozen pivots, warm
-from the basis of the previous LP on the same grid: a few milliseconds at
-``N = 400`` against the banded interior-point LP's ten.  Where the body
-sticks for many samples the velocity rows of the stuck phase are all
-active, dense, and the banded form of :mod:`ctrlfric.lp` (states as
-variables, the velocity floor as bounds, Clarabel) is faster:
-:meth:`CondensedLP.solve` gives up (returns None) once more than
-``max_rows`` sample rows are in play, and that grid stays banded.
+The conditions at every sample (the velocity floor of Eq. 10, the user's
+state bounds) are *generated*: the LP starts with the rows that were in play
+at the last final time on the same grid (on a new grid, the images of the
+coarser grid's), the inputs are propagated, and the rows they violate are
+added, until none is.  A relaxation's optimum that meets every row is the
+optimum of the whole LP, and a relaxation's reach value bounds the whole
+LP's from above, so a final time it rejects is rejected by the whole LP too.
+HiGHS's dual simplex (:mod:`highspy`) solves each LP warm from the basis of
+the previous LP on the same grid: a few milliseconds at ``N = 400`` against
+the banded interior-point LP's 10 to 25 (:mod:`ctrlfric.lp`), which remains
+the fallback (:meth:`CondensedLP.solve` returns None) when the simplex
+fails or more than ``MAX_ROW_FRACTION N`` rows are in play.
 
-The solution is a vertex: its inputs, propagated through the LP's discrete
-model, meet the rows to the simplex's feasibility tolerance (1e-10 on the
-scaled rows, the smallest HiGHS accepts), so the final-state error of a
-design is about 1e-12 of the move length.
+The solution is a vertex, and the basic columns are solved once more from
+the rows themselves, so the inputs, propagated through the LP's discrete
+model, meet the rows to rounding: the final-state error of a design is
+about 1e-13 of the move length (the simplex's own tolerance, 1e-10 on the
+scaled rows, is the smallest HiGHS accepts).
 
 The derivative ``dphi/dt_f`` of the reach value comes from the row duals
-(envelope theorem): with the solution fixed, every row's activity is
-evaluated again at ``t_f (1 + 1e-7)``.
+(envelope theorem): with the solution fixed, the rows are assembled again at
+``t_f (1 + 1e-7)`` and their activities differenced.
 """
 
 import numpy as np
 import scipy.sparse as sp
+from scipy.sparse.linalg import splu
 
 from .lpsolvers import HIGHS_MIN_TOL
-from .responses import implied_rows, impulse_responses
+from .responses import condensed_final_response, implied_rows, impulse_responses
 
-__all__ = ["CondensedLP"]
+__all__ = ["CondensedLP", "block_length"]
 
-#: sample rows in play above which a grid is handed to the banded interior-point LP.  A
-#: dense row costs the simplex about N, the banded LP costs about N in all: the two
-#: break even at a number of rows that does not depend on N (measured: 150-250 on the
-#: paper's plant at N = 400 and 1600)
-MAX_ROWS = 200
+#: rows in play above which a grid is handed to the banded interior-point LP, as a
+#: fraction of N (the sample rows of every kind together)
+MAX_ROW_FRACTION = 1.5
 #: rounds of row generation in one solve before the grid is handed over
 MAX_GENERATION_ROUNDS = 12
-#: relative step in t_f of the derivative's second evaluation (as RestToRestLP's)
+#: relative step in t_f of the derivative's second assembly (as RestToRestLP's)
 DERIVATIVE_STEP = 1e-7
 
 
-def _states(P, Q, w):
-    """``z_k = sum_{j<k} P[k-1-j] w_j + Q[k]`` for ``k = 0..N`` (columns), by FFT."""
-    from scipy.signal import fftconvolve
+def block_length(N):
+    """Samples per block of the condensed form: about ``sqrt(N)``, at least 8.
 
-    N = w.size
-    forced = fftconvolve(P, w[:, None], axes=0)[:N]  # row k-1 holds sum_{j<k} P[k-1-j] w_j
-    z = Q.copy()
-    z[1:] += forced
-    return z.T
+    Examples
+    --------
+    >>> block_length(48), block_length(400), block_length(1600)
+    (8, 20, 40)
+    """
+    return int(min(N, max(8, round(np.sqrt(N)))))
+
+
+class _Model:
+    """The scaled discrete model at one ``t_f`` in the pieces the rows need.
+
+    ``P[i] = A^i B``, ``power[i] = A^i`` and ``drift[i]`` the response to the
+    bias alone after ``i`` steps (``i <= K``); :meth:`final_response` the
+    final state as a function of all ``N`` inputs.
+    """
+
+    def __init__(self, lp, tf, N, K):
+        As, Bs, bias = lp._scaled_model(tf, N)
+        self._model = As, Bs, bias
+        self.z0 = lp.x0 / lp.state_scale
+        n = As.shape[0]
+        self.P = impulse_responses(As, Bs, K)
+        power = np.empty((K + 1, n, n))
+        power[0] = np.eye(n)
+        for i in range(K):
+            power[i + 1] = As @ power[i]
+        self.power = power
+        self.drift = np.vstack([np.zeros(n), np.cumsum(impulse_responses(As, bias, K),
+                                                       axis=0)])
+        self.N, self.K = N, K
+        lag = np.arange(K + 1)[:, None] - 1 - np.arange(K)[None, :]  # i - 1 - t
+        #: local[i, t] = A^(i-1-t) B for t < i: the response at step i of a block to its
+        #: t-th input
+        self.local = np.where((lag >= 0)[:, :, None], self.P[np.clip(lag, 0, K - 1)], 0.0)
+
+    def final_response(self):
+        """``(G, h)``: ``z_N = G w + h`` (``G`` of shape ``(n, N)``)."""
+        As, Bs, bias = self._model
+        return condensed_final_response(As, Bs, bias, self.z0, self.N,
+                                        np.arange(self.z0.size))
+
+    def states(self, w):
+        """States ``z_0..z_N`` (columns) of the inputs ``w``: block by block, each block
+        from the state at its start (sums in the order of the recursion's, no FFT)."""
+        N, K = self.N, self.K
+        nb = -(-N // K)
+        W = np.zeros(nb * K)
+        W[:N] = w
+        W = W.reshape(nb, K)
+        forced = np.einsum("itn,bt->bin", self.local, W)  # (blocks, K + 1, n)
+        start = np.empty((nb, self.z0.size))
+        start[0] = self.z0
+        for b in range(1, nb):
+            start[b] = self.power[K] @ start[b - 1] + forced[b - 1, K] + self.drift[K]
+        z = (np.einsum("inm,bm->bin", self.power, start) + forced + self.drift[None])
+        out = np.empty((self.z0.size, N + 1))
+        out[:, :N] = z[:, :K].reshape(nb * K, -1)[:N].T
+        last = (N - 1) // K
+        out[:, N] = z[last, N - last * K]
+        return out
 
 
 class _Rows:
-    """Rows ``lower <= a . (w, alpha, sigma) + const <= upper`` of one condensed LP.
+    """Rows ``lower <= a . x + const <= upper`` in COO form, appended in blocks.
 
     ``const`` holds the part that moves with ``t_f`` (the free response),
-    ``lower`` and ``upper`` do not: the duals then give ``dphi/dt_f`` from the
-    rows at a second ``t_f``.
+    ``lower`` and ``upper`` do not.
     """
 
     def __init__(self, ncol):
-        self.ncol = ncol
-        self.blocks, self.const, self.lower, self.upper = [], [], [], []
+        self.ncol, self.count = ncol, 0
+        self.r, self.c, self.v, self.const, self.lower, self.upper = [], [], [], [], [], []
 
-    def add(self, a, const, lower, upper):
-        a = np.atleast_2d(a)
-        m = a.shape[0]
-        self.blocks.append(a)
-        self.const.append(np.broadcast_to(np.asarray(const, float), (m,)))
-        self.lower.append(np.broadcast_to(np.asarray(lower, float), (m,)))
-        self.upper.append(np.broadcast_to(np.asarray(upper, float), (m,)))
+    def add(self, rows, cols, vals, const, lower, upper):
+        m = len(const)
+        self.r.append(np.asarray(rows, int) + self.count)
+        self.c.append(np.asarray(cols, int))
+        self.v.append(np.asarray(vals, float))
+        for store, value in ((self.const, const), (self.lower, lower), (self.upper, upper)):
+            store.append(np.broadcast_to(np.asarray(value, float), (m,)))
+        self.count += m
 
     def finish(self):
-        """``(A, const, lower, upper)`` with ``A`` dense, shape ``(m, ncol)``."""
-        if not self.blocks:
+        """``(A, const, lower, upper)`` with ``A`` a CSR matrix."""
+        if not self.count:
             z = np.zeros(0)
-            return np.zeros((0, self.ncol)), z, z, z
-        return (np.vstack(self.blocks), np.concatenate(self.const),
-                np.concatenate(self.lower), np.concatenate(self.upper))
+            return sp.csr_matrix((0, self.ncol)), z, z, z
+        A = sp.csr_matrix((np.concatenate(self.v), (np.concatenate(self.r),
+                                                    np.concatenate(self.c))),
+                          shape=(self.count, self.ncol))
+        return (A, np.concatenate(self.const), np.concatenate(self.lower),
+                np.concatenate(self.upper))
 
 
 class CondensedLP:
-    """The condensed form of a :class:`~ctrlfric.lp.RestToRestLP`, with row generation.
+    """The block-condensed form of a :class:`~ctrlfric.lp.RestToRestLP`, with row
+    generation.
 
     One object per LP: it keeps, per sample count ``N``, the sample rows in
     play and the last simplex basis, so that the LPs of a minimum-time search
-    start warm.
+    start warm.  Columns: the ``N`` scaled inputs, the knot states
+    (``n`` per block boundary), ``alpha``, ``sigma``.
 
     Parameters
     ----------
@@ -105,14 +166,171 @@ class CondensedLP:
 
     def __init__(self, lp):
         self.lp = lp
+        self.n = lp.plant.nstates
         #: per N: the sample rows in play, as (kind, k) with kind -1 the velocity floor
         #: and b >= 0 state bound b
         self.working = {}
-        #: per N: (row keys, column status, row status) of the last basis
+        #: per N: (column status, row status by row key, basic count) of the last basis
         self._basis = {}
-        #: grids handed to the banded LP (too many rows in play)
+        #: grids handed to the banded LP
         self.banded = set()
 
+    # ------------------------------------------------------------------
+    def layout(self, N):
+        """``(K, blocks, alpha column, sigma column, columns)`` of grid ``N``."""
+        K = block_length(N)
+        blocks = -(-N // K)
+        alpha = N + (blocks - 1) * self.n
+        return K, blocks, alpha, alpha + 1, alpha + 2
+
+    def _state_rows(self, model, N, S, ks, blocks=None):
+        """``S[i] . z_{k_i}`` as COO ``(rows, cols, vals)`` and constants.
+
+        ``z_k`` is written from the knot of its block (``z_0``, a constant, in
+        the first) and the inputs since: ``A^i z_knot + sum_t A^t B w_{k-1-t}
+        + drift_i``, ``i = k - knot``.  ``blocks`` forces the block (the
+        continuity rows write the next knot from the previous one).
+        """
+        K, nb, _, _, _ = self.layout(N)
+        n = self.n
+        S = np.atleast_2d(np.asarray(S, float))
+        ks = np.asarray(ks, int)
+        b = np.where(ks < N, ks // K, nb - 1) if blocks is None else np.asarray(blocks, int)
+        i = ks - b * K
+        SA = np.einsum("mn,mnp->mp", S, model.power[i])
+        const = np.einsum("mn,mn->m", S, model.drift[i])
+        first = b == 0
+        const[first] += SA[first] @ model.z0
+        knot = np.flatnonzero(~first)
+        rows = [np.repeat(knot, n)]
+        cols = [(N + (b[knot] - 1)[:, None] * n + np.arange(n)).ravel()]
+        vals = [SA[knot].ravel()]
+        SP = S @ model.P.T  # SP[m, t] = S_m . A^t B
+        rr, tt = np.nonzero(np.arange(K)[None, :] < i[:, None])
+        rows.append(rr)
+        cols.append(ks[rr] - 1 - tt)
+        vals.append(SP[rr, tt])
+        return np.concatenate(rows), np.concatenate(cols), np.concatenate(vals), const
+
+    def rows(self, tf, N, keys, used=None):
+        """The rows at ``tf``: final conditions, cuts, slew rate, continuity, and the
+        sample rows ``keys`` (in that order).
+
+        ``used`` forces the final conditions kept (by default those
+        :func:`~ctrlfric.responses.implied_rows` does not drop).
+
+        Returns
+        -------
+        (A, const, lower, upper), row_keys, used, model
+        """
+        lp = self.lp
+        K, nb, ia, isg, ncol = self.layout(N)
+        model = _Model(lp, tf, N, K)
+        rows = _Rows(ncol)
+        D = lp.state_scale
+        z0, zf = lp.x0 / D, lp.xf / D
+        eye = np.eye(self.n)
+        # final conditions |z_N - z0 - alpha (zf - z0)| <= sigma + box (Eqs. 5-7)
+        fixed = lp.fixed_final
+        used = self._final_rows(model, N) if used is None else used
+        q = fixed[used]
+        m = q.size
+        r, c, v, const = self._state_rows(model, N, eye[q], np.full(m, N))
+        delta = (zf - z0)[q]
+        box = lp.final_box[used]
+        for sign in (1.0, -1.0):  # e - sigma <= box and e + sigma >= -box
+            rows.add(np.r_[r, np.arange(m), np.arange(m)], np.r_[c, np.full(m, ia),
+                                                                 np.full(m, isg)],
+                     np.r_[v, -delta, np.full(m, -sign)], const - z0[q],
+                     -np.inf if sign > 0 else -box, box if sign > 0 else np.inf)
+        row_keys = [("final+", int(i)) for i in used] + [("final-", int(i)) for i in used]
+        # cuts (elastic): state_coef . z_k + input_coef w_k + sigma >= bound
+        k, state_coef, input_coef, bound, cut_keys = lp.cut_terms(tf, N, keys=True)
+        if k.size:
+            r, c, v, const = self._state_rows(model, N, state_coef, k)
+            inside = np.flatnonzero(k < N)
+            rows.add(np.r_[r, inside, np.arange(k.size)], np.r_[c, k[inside],
+                                                                np.full(k.size, isg)],
+                     np.r_[v, input_coef[inside], np.ones(k.size)], const, bound, np.inf)
+            row_keys += [("cut",) + key for key in cut_keys]
+        # slew rate |w_{j+1} - w_j| <= slew / max|u| (ranged rows, two entries each)
+        if lp.slew_rate is not None:
+            step = lp.slew_rate / lp.input_scale
+            j = np.arange(N - 1)
+            rows.add(np.r_[j, j], np.r_[j + 1, j], np.r_[np.full(N - 1, 1 / step),
+                                                         np.full(N - 1, -1 / step)],
+                     np.zeros(N - 1), -1.0, 1.0)
+            row_keys += [("slew", int(i)) for i in j]
+        # continuity: knot b + 1 = the state reached from knot b over its block
+        if nb > 1:
+            b = np.repeat(np.arange(nb - 1), self.n)
+            state = np.tile(np.arange(self.n), nb - 1)
+            r, c, v, const = self._state_rows(model, N, eye[state], (b + 1) * K, blocks=b)
+            mk = b.size
+            rows.add(np.r_[r, np.arange(mk)], np.r_[c, N + b * self.n + state],
+                     np.r_[v, -np.ones(mk)], const, 0.0, 0.0)
+            row_keys += [("knot", int(bb), int(s)) for bb, s in zip(b, state, strict=True)]
+        if keys:
+            rows.add(*self.sample_rows(keys, model, N))
+            row_keys += [("sample",) + tuple(key) for key in keys]
+        return rows.finish(), row_keys, used, model
+
+    def sample_rows(self, keys, model, N):
+        """COO rows, constants and bounds of the sample rows ``keys``."""
+        coef, lower, upper = zip(*(self._sample_row(kind) for kind, _ in keys), strict=True)
+        ks = np.array([k for _, k in keys])
+        r, c, v, const = self._state_rows(model, N, np.asarray(coef), ks)
+        return r, c, v, const, np.asarray(lower), np.asarray(upper)
+
+    def _sample_row(self, kind):
+        """State coefficients, lower and upper bound (scaled) of a sample row's kind:
+        -1 the velocity floor (Eq. 10), ``b >= 0`` state bound ``b``."""
+        lp = self.lp
+        if kind < 0:
+            s = np.zeros(self.n)
+            vel = lp.plant.velocity_index
+            s[vel] = 1.0
+            return s, lp.velocity_floor / lp.state_scale[vel], np.inf
+        cb, lo, hi = lp.state_bounds[kind]
+        r = lp.bound_scale(kind)
+        return cb * lp.state_scale / r, lo / r, hi / r
+
+    def _sample_kinds(self):
+        return ([-1] if self.lp.frictional else []) + list(range(len(self.lp.state_bounds)))
+
+    def _final_rows(self, model, N):
+        """Positions in ``fixed_final`` of the final conditions kept (as the banded LP)."""
+        lp = self.lp
+        fixed = lp.fixed_final
+        candidates = ~np.isin(fixed, lp.tracked) & (lp.final_box == 0)
+        if not candidates.any():
+            return np.arange(fixed.size)
+        D = lp.state_scale
+        z0, zf = lp.x0 / D, lp.xf / D
+        G, h = model.final_response()
+        offsets = np.column_stack([(h - z0)[fixed], (zf - z0)[fixed]])
+        G = G[fixed]
+        return np.flatnonzero(~implied_rows(G, offsets, candidates=candidates))
+
+    def _columns(self, N, exact):
+        """Cost and bounds: scaled inputs (Eqs. 11, 13, 16), knots, alpha, sigma."""
+        lp = self.lp
+        _, _, ia, isg, ncol = self.layout(N)
+        lb, ub = np.full(ncol, -np.inf), np.full(ncol, np.inf)
+        lb[:N], ub[:N] = lp.umin / lp.input_scale, lp.umax / lp.input_scale
+        if lp.breakaway is not None:
+            lb[0] = max(lb[0], lp.breakaway / lp.input_scale)
+        c = np.zeros(ncol)
+        lb[isg] = 0.0
+        if exact:  # alpha = 1: the smallest slack sigma is 0 where the target is reachable
+            lb[ia] = ub[ia] = 1.0
+            c[isg] = 1.0
+        else:
+            c[ia] = -1.0
+            c[isg] = lp.elastic_penalty
+        return c, lb, ub
+
+    # ------------------------------------------------------------------
     def _seed(self, N):
         """Rows in play on a new grid ``N``: the images of the next coarser grid's.
 
@@ -135,152 +353,6 @@ class CondensedLP:
             seed.update((kind, j) for j in range(max(first, 1), min(last, N - 1) + 1))
         return seed
 
-    # ------------------------------------------------------------------
-    def _responses(self, tf, N):
-        """``P[i] = A_s^i B_s`` (``i < N``) and ``Q[k]`` the free response (``k <= N``)."""
-        lp = self.lp
-        As, Bs, bias = lp._scaled_model(tf, N)
-        z0 = lp.x0 / lp.state_scale
-        P = impulse_responses(As, Bs, N)
-        Q = impulse_responses(As, z0, N + 1)
-        Q[1:] += np.cumsum(impulse_responses(As, bias, N), axis=0)
-        return P, Q
-
-    def _sample_row(self, kind, P, Q, N, k):
-        """State coefficients, lower and upper bound of sample row ``(kind, k)``."""
-        lp = self.lp
-        if kind < 0:  # velocity floor v_k >= eps (scaled)
-            s = np.zeros(lp.plant.nstates)
-            vel = lp.plant.velocity_index
-            s[vel] = 1.0
-            return s, lp.velocity_floor / lp.state_scale[vel], np.inf
-        cb, lo, hi = lp.state_bounds[kind]
-        r = lp.bound_scale(kind)
-        return cb * lp.state_scale / r, lo / r, hi / r
-
-    def _sample_kinds(self):
-        lp = self.lp
-        return ([-1] if lp.frictional else []) + list(range(len(lp.state_bounds)))
-
-    def rows(self, tf, N, keys, used=None):
-        """The condensed rows at ``tf``: final conditions, cuts, slew rate, and the
-        sample rows ``keys`` (in that order).
-
-        Columns: the ``N`` scaled inputs, ``alpha``, ``sigma``.  ``used`` forces
-        the final conditions kept (by default those :func:`~ctrlfric.lp.implied_rows`
-        does not drop).
-
-        Returns
-        -------
-        (A, const, lower, upper), row_keys, used, (P, Q)
-        """
-        lp = self.lp
-        P, Q = self._responses(tf, N)
-        ncol = N + 2
-        rows = _Rows(ncol)
-        D = lp.state_scale
-        z0, zf = lp.x0 / D, lp.xf / D
-        # final conditions |z_N - z0 - alpha (zf - z0)| <= sigma + box (Eqs. 5-7)
-        fixed = lp.fixed_final
-        used = self._final_rows(P, Q, N) if used is None else used
-        G = P[::-1][:, fixed[used]].T
-        delta = (zf - z0)[fixed[used]]
-        box = lp.final_box[used]
-        a = np.hstack([G, -delta[:, None], np.zeros((used.size, 1))])
-        const = (Q[N] - z0)[fixed[used]]
-        sig = np.zeros(ncol)
-        sig[N + 1] = 1.0
-        rows.add(a - sig, const, -np.inf, box)
-        rows.add(a + sig, const, -box, np.inf)
-        row_keys = [("final+", int(i)) for i in used] + [("final-", int(i)) for i in used]
-        # cuts (elastic): state_coef . z_k + input_coef w_k + sigma >= bound
-        k, state_coef, input_coef, bound, cut_keys = lp.cut_terms(tf, N, keys=True)
-        if k.size:
-            a = self._condense(state_coef, k, P, ncol)
-            inside = np.flatnonzero(k < N)
-            a[inside, k[inside]] += input_coef[inside]
-            a[:, N + 1] = 1.0
-            rows.add(a, np.einsum("ij,ij->i", state_coef, Q[k]), bound, np.inf)
-            row_keys += [("cut",) + key for key in cut_keys]
-        # slew rate |w_{j+1} - w_j| <= slew / max|u| (ranged rows, two entries each)
-        if lp.slew_rate is not None:
-            m = lp.slew_rate / lp.input_scale
-            j = np.arange(N - 1)
-            a = np.zeros((N - 1, ncol))
-            a[j, j + 1], a[j, j] = 1.0 / m, -1.0 / m
-            rows.add(a, 0.0, -1.0, 1.0)
-            row_keys += [("slew", int(i)) for i in j]
-        if keys:
-            rows.add(*self.sample_rows(keys, P, Q, ncol))
-            row_keys += [("sample",) + tuple(key) for key in keys]
-        return rows.finish(), row_keys, used, (P, Q)
-
-    def sample_rows(self, keys, P, Q, ncol):
-        """Condensed rows ``(a, const, lower, upper)`` of the sample rows ``keys``."""
-        coef, lower, upper = zip(*(self._sample_row(kind) for kind, _ in keys), strict=True)
-        coef = np.asarray(coef)
-        ks = np.array([k for _, k in keys])
-        return (self._condense(coef, ks, P, ncol), np.einsum("ij,ij->i", coef, Q[ks]),
-                np.asarray(lower), np.asarray(upper))
-
-    def _sample_row(self, kind):
-        """State coefficients, lower and upper bound (scaled) of a sample row's kind:
-        -1 the velocity floor (Eq. 10), ``b >= 0`` state bound ``b``."""
-        lp = self.lp
-        if kind < 0:
-            s = np.zeros(lp.plant.nstates)
-            vel = lp.plant.velocity_index
-            s[vel] = 1.0
-            return s, lp.velocity_floor / lp.state_scale[vel], np.inf
-        cb, lo, hi = lp.state_bounds[kind]
-        r = lp.bound_scale(kind)
-        return cb * lp.state_scale / r, lo / r, hi / r
-
-    def _sample_kinds(self):
-        return ([-1] if self.lp.frictional else []) + list(range(len(self.lp.state_bounds)))
-
-    def _final_rows(self, P, Q, N):
-        """Positions in ``fixed_final`` of the final conditions kept (as the banded LP)."""
-        lp = self.lp
-        fixed = lp.fixed_final
-        candidates = ~np.isin(fixed, lp.tracked) & (lp.final_box == 0)
-        if not candidates.any():
-            return np.arange(fixed.size)
-        D = lp.state_scale
-        z0, zf = lp.x0 / D, lp.xf / D
-        G = P[::-1][:, fixed].T
-        offsets = np.column_stack([(Q[N] - z0)[fixed], (zf - z0)[fixed]])
-        return np.flatnonzero(~implied_rows(G, offsets, candidates=candidates))
-
-    @staticmethod
-    def _condense(state_coef, k, P, ncol):
-        """Rows ``state_coef[i] . z_{k_i}`` over the inputs: ``s . P[k-1-j]`` at ``j < k``."""
-        N = P.shape[0]
-        SP = state_coef @ P.T  # SP[i, t] = s_i . A^t B
-        lag = k[:, None] - 1 - np.arange(N)[None, :]
-        a = np.zeros((k.size, ncol))
-        a[:, :N] = np.where(lag >= 0, np.take_along_axis(SP, np.clip(lag, 0, N - 1), 1), 0.0)
-        return a
-
-    def _columns(self, N, exact):
-        """Cost and bounds of the columns: scaled inputs (Eqs. 11, 13, 16), alpha, sigma."""
-        lp = self.lp
-        lb = np.full(N + 2, lp.umin / lp.input_scale)
-        ub = np.full(N + 2, lp.umax / lp.input_scale)
-        if lp.breakaway is not None:
-            lb[0] = max(lb[0], lp.breakaway / lp.input_scale)
-        c = np.zeros(N + 2)
-        lb[N + 1], ub[N + 1] = 0.0, np.inf
-        if exact:  # alpha = 1: the smallest slack sigma is 0 where the target is reachable
-            lb[N] = ub[N] = 1.0
-            c[N + 1] = 1.0
-        else:
-            lb[N], ub[N] = -np.inf, np.inf
-            c[N] = -1.0
-            c[N + 1] = lp.elastic_penalty
-        return c, lb, ub
-
-    # ------------------------------------------------------------------
     def violated(self, z, N, tol):
         """Sample rows ``(kind, k)`` not in play that the scaled states ``z`` violate
         by more than ``tol``."""
@@ -298,20 +370,21 @@ class CondensedLP:
 
         Returns
         -------
-        (status, x, z, iterations, dphi_dtf) or None
-            ``status`` 'optimal' or 'infeasible'; ``x`` the columns (scaled
-            inputs, ``alpha``, ``sigma``), ``z`` the scaled states at the
-            samples (propagated), ``dphi_dtf`` when asked for (reach form).
-            None when this grid is better solved banded (too many sample rows
-            in play, or the simplex failed): the caller solves it so.
+        (status, w, alpha, sigma, z, iterations, dphi_dtf) or None
+            ``status`` 'optimal' or 'infeasible'; ``w`` the scaled inputs;
+            ``z`` the scaled states at the samples (propagated from ``w``);
+            ``dphi_dtf`` when asked for (reach form).  None when this grid is
+            better solved banded (too many rows in play, or the simplex
+            failed): the caller solves it so.
         """
         import highspy
 
         if N in self.banded:
             return None
+        limit = MAX_ROW_FRACTION * N
         if N not in self.working:
             seed = self._seed(N)
-            if seed is None or len(seed) > MAX_ROWS:
+            if seed is None or len(seed) > limit:
                 self.banded.add(N)
                 return None
             self.working[N] = seed
@@ -319,58 +392,58 @@ class CondensedLP:
         tol = max(lp.exact_tol if exact else lp.tol, HIGHS_MIN_TOL)
         play = self.working[N]
         keys = sorted(play)
-        (A, const, lower, upper), row_keys, used, (P, Q) = self.rows(tf, N, keys)
+        (A, const, lower, upper), row_keys, used, model = self.rows(tf, N, keys)
+        _, _, ia, isg, ncol = self.layout(N)
         c, lb, ub = self._columns(N, exact)
-        h = _highs()
-        h.setOptionValue("presolve", "off")
-        h.setOptionValue("simplex_scale_strategy", 0)
-        h.setOptionValue("primal_feasibility_tolerance", tol)
-        h.setOptionValue("dual_feasibility_tolerance", tol)
-        if time_limit is not None:
-            h.setOptionValue("time_limit", float(time_limit))
-        model = highspy.HighsLp()
-        model.num_col_, model.num_row_ = N + 2, A.shape[0]
-        model.col_cost_, model.col_lower_, model.col_upper_ = c, lb, ub
-        model.row_lower_, model.row_upper_ = lower - const, upper - const
-        csc = sp.csc_matrix(A)
-        model.a_matrix_.format_ = highspy.MatrixFormat.kColwise
-        model.a_matrix_.start_ = csc.indptr
-        model.a_matrix_.index_ = csc.indices
-        model.a_matrix_.value_ = csc.data
-        h.passModel(model)
-        self._warm_start(h, N, row_keys, lb, ub, lower - const, upper - const)
-        iterations = 0
+        h = _load(A, const, lower, upper, c, lb, ub, tol, time_limit)
+        self._warm_start(h, N, row_keys, lb, ub)
+        iterations, cold = 0, False
         for _ in range(MAX_GENERATION_ROUNDS):
             h.run()
             iterations += int(h.getInfo().simplex_iteration_count)
             status = h.getModelStatus()
+            if status not in (highspy.HighsModelStatus.kOptimal,
+                              highspy.HighsModelStatus.kInfeasible) and not cold:
+                # HiGHS gave up from the warm basis (status 'Unknown' seen after rows were
+                # added on a badly scaled chain): once more from scratch with these rows
+                cold = True
+                h = _load(A, const, lower, upper, c, lb, ub, tol, time_limit)
+                h.run()
+                iterations += int(h.getInfo().simplex_iteration_count)
+                status = h.getModelStatus()
             if status == highspy.HighsModelStatus.kInfeasible:
-                return "infeasible", None, None, iterations, None
+                return "infeasible", None, None, None, None, iterations, None
             if status != highspy.HighsModelStatus.kOptimal:
                 return None
             x = np.asarray(h.getSolution().col_value)
-            z = _states(P, Q, x[:N])
+            z = model.states(x[:N])
             new = self.violated(z, N, tol)
             if not new:
                 break
-            if len(play) + len(new) > MAX_ROWS:
+            if len(play) + len(new) > limit:
                 self.banded.add(N)
                 return None
             play.update(new)
             keys = keys + new
-            a, cn, lo, hi = self.sample_rows(new, P, Q, N + 2)
-            csr = sp.csr_matrix(a)
-            h.addRows(len(new), lo - cn, hi - cn, csr.nnz, csr.indptr[:-1], csr.indices,
-                      csr.data)
+            r, cc, v, cn, lo, hi = self.sample_rows(new, model, N)
+            block = sp.csr_matrix((v, (r, cc)), shape=(len(new), ncol))
+            h.addRows(len(new), lo - cn, hi - cn, block.nnz, block.indptr[:-1], block.indices,
+                      block.data)
             row_keys += [("sample",) + key for key in new]
-            A, const = np.vstack([A, a]), np.r_[const, cn]
-            lower, upper = np.r_[lower, lo], np.r_[upper, hi]
+            A = sp.vstack([A, block], format="csr")
+            const, lower, upper = np.r_[const, cn], np.r_[lower, lo], np.r_[upper, hi]
         else:
             self.banded.add(N)
             return None
         self._keep_basis(h, N, row_keys)
+        # the rows met to rounding: the continuity rows, held to the simplex's tolerance,
+        # would otherwise let the knots drift from the propagated inputs (1e-7 seen).  A
+        # basis whose vertex leaves the bounds was accepted by HiGHS only within its
+        # tolerance (an ill-conditioned chain, 6e-4 seen): the banded LP answers instead
         x = _refine(h, A, const, lower, upper, x, lb, ub, tol)
-        z = _states(P, Q, x[:N])
+        if x is None:
+            return None
+        z = model.states(x[:N])
         dphi = None
         if derivative and not exact:
             y = np.asarray(h.getSolution().row_dual)
@@ -378,14 +451,18 @@ class CondensedLP:
             (A2, const2, _, _), _, _, _ = self.rows(tf + step, N, keys, used=used)
             drift = (A2 - A) @ x + (const2 - const)
             dphi = float(y @ drift) / step
-        return "optimal", x, z, iterations, dphi
+        return "optimal", x[:N], x[ia], x[isg], z, iterations, dphi
 
     def _keep_basis(self, h, N, row_keys):
-        basis = h.getBasis()
-        self._basis[N] = (list(basis.col_status), dict(zip(row_keys, basis.row_status,
-                                                            strict=True)))
+        import highspy
 
-    def _warm_start(self, h, N, row_keys, lb, ub, row_lo, row_hi):
+        basis = h.getBasis()
+        cols, rows = list(basis.col_status), list(basis.row_status)
+        kBasic = highspy.HighsBasisStatus.kBasic
+        basic = cols.count(kBasic) + rows.count(kBasic)
+        self._basis[N] = (cols, dict(zip(row_keys, rows, strict=True)), basic)
+
+    def _warm_start(self, h, N, row_keys, lb, ub):
         """Start from the last basis on grid ``N`` (rows new since then basic)."""
         import highspy
 
@@ -393,19 +470,44 @@ class CondensedLP:
         if prior is None:
             return
         status = highspy.HighsBasisStatus
-        cols, rows = prior
+        cols, rows, basic = prior
         row_status = [rows.get(key, status.kBasic) for key in row_keys]
-        col_status = list(cols)
-        if sum(s == status.kBasic for s in col_status + row_status) != len(row_keys):
+        new_rows = len(row_keys) - len(rows)
+        if basic + new_rows != len(row_keys) or new_rows < 0:
             return  # rows dropped since (the final conditions kept changed): cold start
-        col_status = [_nonbasic_at(s, lo, hi) for s, lo, hi in zip(col_status, lb, ub,
-                                                                     strict=True)]
-        row_status = [_nonbasic_at(s, lo, hi) for s, lo, hi in zip(row_status, row_lo, row_hi,
-                                                                     strict=True)]
+        # a row keeps its kind of bounds, an input its box: only alpha's change (free in
+        # the reach form, fixed at 1 in the exact one)
+        col_status = list(cols)
+        ia = self.layout(N)[2]
+        col_status[ia] = _nonbasic_at(col_status[ia], lb[ia], ub[ia])
         basis = highspy.HighsBasis()
         basis.col_status, basis.row_status = col_status, row_status
         basis.valid = True
         h.setBasis(basis)
+
+
+def _load(A, const, lower, upper, c, lb, ub, tol, time_limit):
+    """A HiGHS instance holding ``min c.x`` over ``lower <= A x + const <= upper`` and
+    ``lb <= x <= ub`` (no presolve, no scaling: the rows are scaled already)."""
+    import highspy
+
+    h = _highs()
+    h.setOptionValue("presolve", "off")
+    h.setOptionValue("simplex_scale_strategy", 0)
+    h.setOptionValue("primal_feasibility_tolerance", tol)
+    h.setOptionValue("dual_feasibility_tolerance", tol)
+    if time_limit is not None:
+        h.setOptionValue("time_limit", float(time_limit))
+    model = highspy.HighsLp()
+    model.num_col_, model.num_row_ = c.size, A.shape[0]
+    model.col_cost_, model.col_lower_, model.col_upper_ = c, lb, ub
+    model.row_lower_, model.row_upper_ = lower - const, upper - const
+    model.a_matrix_.format_ = highspy.MatrixFormat.kRowwise
+    model.a_matrix_.start_ = A.indptr
+    model.a_matrix_.index_ = A.indices
+    model.a_matrix_.value_ = A.data
+    h.passModel(model)
+    return h
 
 
 def _refine(h, A, const, lower, upper, x, lb, ub, tol):
@@ -413,27 +515,42 @@ def _refine(h, A, const, lower, upper, x, lb, ub, tol):
 
     HiGHS updates its primal values through the pivots and accepts them
     within its feasibility tolerance (at ``N`` in the thousands a final
-    row was seen 9e-10 off).  The vertex is where the nonbasic rows sit
-    on their bounds: one least-squares step on the basic columns puts them
-    there to rounding (1e-15 on the scaled rows).
+    row was seen 9e-10 off).  The vertex is where the nonbasic rows sit on
+    their bounds and the nonbasic columns on theirs: one sparse solve for
+    the basic columns puts the rows there to rounding.  The step is kept
+    only where it stays within the bounds.
+
+    Returns
+    -------
+    ndarray or None
+        The refined columns; None when the basis's vertex is singular or
+        leaves the bounds (HiGHS's answer holds only within its tolerance).
     """
     import highspy
 
     status = highspy.HighsBasisStatus
     basis = h.getBasis()
-    cols = np.flatnonzero([s == status.kBasic for s in basis.col_status] & (ub > lb))
-    at_lower = np.array([s == status.kLower for s in basis.row_status])
-    at_upper = np.array([s == status.kUpper for s in basis.row_status])
+    cols = np.flatnonzero([s == status.kBasic for s in basis.col_status])
+    at_lower = np.array([s == status.kLower for s in basis.row_status], dtype=bool)
+    at_upper = np.array([s == status.kUpper for s in basis.row_status], dtype=bool)
     rows = np.flatnonzero(at_lower | at_upper)
     if not (cols.size and rows.size):
-        return x
+        return x  # a vertex of bounds alone: nothing to solve
+    if cols.size != rows.size:
+        return None
     target = np.where(at_lower[rows], lower[rows], upper[rows])
     residual = target - (A[rows] @ x + const[rows])
-    step = np.linalg.lstsq(A[np.ix_(rows, cols)], residual, rcond=None)[0]
+    try:
+        step = splu(sp.csc_matrix(A[rows][:, cols])).solve(residual)
+    except RuntimeError:  # singular
+        return None
     refined = x.copy()
     refined[cols] += step
-    if np.any(refined < lb - tol) or np.any(refined > ub + tol):
-        return x  # (a degenerate vertex: the step would leave the bounds)
+    fixed = lb == ub
+    refined[fixed] = lb[fixed]
+    if not np.all(np.isfinite(refined)) or np.any(refined < lb - tol) or \
+            np.any(refined > ub + tol):
+        return None
     return refined
 
 

@@ -213,6 +213,7 @@ class RestToRestLP:
         self._pattern = {}
         self._solvers = SolverCache()
         self._condensed = None
+        self._models = {}
         self.intersample = IntersampleGrid(plant.A, plant.B, plant.velocity_index)
         self.bound_grids = [IntersampleGrid(plant.A, plant.B, row=c)
                             for c, _, _ in self.state_bounds]
@@ -404,12 +405,20 @@ class RestToRestLP:
         return rows, cols
 
     def _scaled_model(self, tf, N):
-        """Scaled ZOH model ``z_{k+1} = As z_k + Bs u_k + bias`` of every state."""
+        """Scaled ZOH model ``z_{k+1} = As z_k + Bs u_k + bias`` of every state (the
+        last few kept: a search solves several LPs, and its derivatives, at one t_f)."""
+        key = (float(tf), int(N))
+        hit = self._models.get(key)
+        if hit is not None:
+            return hit
         Ad, Bd = self.discretize(tf / N)
         D = self.state_scale
         As = (Ad * D[None, :]) / D[:, None]
         Bs = Bd * self.input_scale / D
         bias = -Bd * (self.coulomb or 0.0) / D
+        if len(self._models) >= 8:
+            self._models.pop(next(iter(self._models)))
+        self._models[key] = (As, Bs, bias)
         return As, Bs, bias
 
     def _final_rows(self, As, Bs, bias, z0, zf, N, nvar, used=None):
@@ -574,11 +583,10 @@ class RestToRestLP:
                                     time_limit=time_limit)
         if out is None:
             return None
-        status, x, z, iterations, dphi = out
+        status, w, alpha, sigma, z, iterations, dphi = out
         if status == "infeasible":
             raise self._infeasible(tf, N, exact, "HiGHS: infeasible")
-        sol = self._sampled(tf, N, exact, x[:N], z, x[N], x[N + 1], "HiGHS: optimal",
-                            iterations)
+        sol = self._sampled(tf, N, exact, w, z, alpha, sigma, "HiGHS: optimal", iterations)
         sol.backend, sol.dphi_dtf = "highs-condensed", dphi
         return sol
 

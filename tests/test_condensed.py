@@ -1,0 +1,221 @@
+"""The condensed LP with generated rows (solver='auto') against the banded LP and
+against independent propagation."""
+
+import control as ct
+import numpy as np
+import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+from scipy.linalg import expm
+from test_property import cases
+
+import ctrlfric as cf
+import ctrlfric.condensed as condensed
+from ctrlfric.augmentation import augmentation_for
+from ctrlfric.exceptions import InfeasibleError
+from ctrlfric.intersample import expm_batch, fastest_period
+from ctrlfric.lp import RestToRestLP
+from ctrlfric.manoeuvre import Manoeuvre
+from ctrlfric.responses import impulse_responses
+from ctrlfric.validation import parameter_names
+
+
+def _paper_lp(d, positive, solver, **kw):
+    ex = cf.paper.two_mass_example()
+    m = Manoeuvre(ex.sys, cf.rigid_translation(ex.sys, d), 0, umax=ex.umax, umin=None,
+                  friction=ex.friction, positive=positive)
+    return RestToRestLP.for_manoeuvre(m, velocity_epsilon=1e-6, breakaway_margin=1e-6,
+                                      solver=solver, tol=1e-10, exact_tol=1e-12, **kw)
+
+
+def _achieved_reach(lp, sol, tf, N, kept):
+    """``max_alpha alpha - rho max(|z_N - z_0 - alpha (z_f - z_0)| - box)^+`` of the
+    solution's inputs, propagated step by step (scaled final states ``kept``)."""
+    Ad, Bd = lp.discretize(tf / N)
+    x = lp.x0.copy()
+    for u in sol.inputs:
+        x = Ad @ x + Bd * (u - (lp.coulomb or 0.0))
+    D, fixed = lp.state_scale, lp.fixed_final[kept]
+    moved, delta = ((x - lp.x0) / D)[fixed], ((lp.xf - lp.x0) / D)[fixed]
+    box = lp.final_box[kept]
+
+    def value(alpha):
+        miss = np.max(np.abs(moved - alpha * delta) - box)
+        return alpha - lp.elastic_penalty * max(miss, 0.0)
+
+    lo, hi = -10.0, 10.0 + 2 * abs(sol.phi)  # concave in alpha: golden-section search
+    for _ in range(200):
+        m1, m2 = lo + 0.382 * (hi - lo), hi - 0.382 * (hi - lo)
+        lo, hi = (m1, hi) if value(m1) < value(m2) else (lo, m2)
+    return value(0.5 * (lo + hi))
+
+
+def _case_lp(case, solver):
+    sys = case.sys()
+    m = Manoeuvre(sys, cf.rigid_translation(sys, case.distance), 0, umax=case.umax,
+                  umin=None, friction=case.friction, positive=case.positive)
+    aug = augmentation_for(m, parameter_names(case.desensitize), None)
+    return m, RestToRestLP.for_manoeuvre(m, aug, velocity_epsilon=1e-6, breakaway_margin=1e-6,
+                                         solver=solver, tol=1e-10, exact_tol=1e-12)
+
+
+def test_impulse_responses_and_batched_exponentials_match_step_by_step():
+    rng = np.random.default_rng(3)
+    A = np.eye(4) + 0.03 * rng.standard_normal((4, 4))
+    v = rng.standard_normal(4)
+    seq, p = [], v.copy()
+    for _ in range(301):  # the independent recursion
+        seq.append(p)
+        p = A @ p
+    np.testing.assert_allclose(impulse_responses(A, v, 301), seq, rtol=1e-11, atol=1e-13)
+    M = 20 * rng.standard_normal((5, 5))
+    taus = rng.uniform(0, 0.2, 30)
+    for E, tau in zip(expm_batch(M, taus), taus, strict=True):
+        ref = expm(M * tau)
+        assert np.abs(E - ref).max() <= 1e-12 * np.abs(ref).max()
+
+
+@pytest.mark.parametrize("d, positive", [(0.1, False), (0.01, True), (0.01, False)])
+def test_condensed_reach_value_and_slope_equal_the_banded_lp(d, positive):
+    auto, banded = _paper_lp(d, positive, "auto"), _paper_lp(d, positive, "clarabel")
+    tf0 = cf.design_rest_to_rest(cf.paper.two_mass_example().sys,
+                                 cf.rigid_translation(cf.paper.two_mass_example().sys, d),
+                                 umax=cf.paper.two_mass_example().umax,
+                                 friction=cf.paper.two_mass_example().friction,
+                                 positive=positive, num_samples=120, solver="clarabel").tf
+    for tf in tf0 * np.array([0.999, 1.0001, 1.003]):
+        a = auto.solve(tf, 120, derivative=True)
+        b = banded.solve(tf, 120, derivative=True)
+        assert a.backend == "highs-condensed" and b.backend == "clarabel"
+        assert a.phi == pytest.approx(b.phi, abs=1e-8)
+        assert a.dphi_dtf == pytest.approx(b.dphi_dtf, rel=1e-5)
+    # the slope against a finite difference of the condensed value itself
+    h = 1e-6 * tf0
+    lo, hi = auto.solve(tf0 - h, 120), auto.solve(tf0 + h, 120)
+    assert auto.solve(tf0, 120, derivative=True).dphi_dtf == pytest.approx(
+        (hi.phi - lo.phi) / (2 * h), rel=1e-4)
+
+
+def test_generated_rows_hold_at_every_sample_by_python_control_propagation():
+    # Figure 9's positive design touches the velocity floor: rows are generated
+    lp = _paper_lp(0.01, True, "auto")
+    tf, N = 0.2291, 400
+    sol = lp.solve(tf, N, exact=True)
+    assert sol.backend == "highs-condensed"
+    assert len(lp._condensed.working[N]) > 0  # rows were generated, not all given
+    ex = cf.paper.two_mass_example()
+    sysd = ct.sample_system(ct.ss(ex.sys.A, ex.sys.B, np.eye(4), 0), tf / N, method="zoh")
+    u = np.r_[sol.inputs - ex.friction.coulomb, 0.0]  # the Coulomb bias while sliding
+    x = ct.forced_response(sysd, U=u, X0=np.zeros(4)).states
+    floor = lp.velocity_floor
+    assert x[2, 1:N].min() >= floor * (1 - 1e-6)
+    np.testing.assert_allclose(x[:, N], cf.rigid_translation(ex.sys, 0.01), atol=1e-12)
+
+
+def test_relaxation_misses_every_row_until_rows_are_generated():
+    # the same LP without generation (the rows in play frozen empty) violates the floor:
+    # the check that generation answers is one a solution can fail
+    lp = _paper_lp(0.01, True, "auto")
+    cond = lp._condensed = condensed.CondensedLP(lp)
+    (A, const, lower, upper), keys, used, model = cond.rows(0.2291, 400, [])
+    assert not [k for k in keys if k[0] == "sample"]  # no sample row is given
+    sol = lp.solve(0.2291, 400, exact=True)
+    z = sol.states / lp.state_scale[:, None]
+    assert not cond.violated(z, 400, 1e-10)  # the answer meets every row ...
+    cond.working[400] = set()
+    relaxed = cond.violated(z, 400, -1e-3)  # ... and rows near the floor are there to add
+    assert relaxed
+
+
+def test_warm_start_gives_the_cold_solution():
+    warm, cold = _paper_lp(0.01, True, "auto"), _paper_lp(0.01, True, "auto")
+    warm.solve(0.2300, 400)
+    warm.solve(0.2295, 400)
+    a, b = warm.solve(0.22905, 400), cold.solve(0.22905, 400)
+    assert a.phi == pytest.approx(b.phi, abs=1e-10)
+    np.testing.assert_allclose(a.inputs, b.inputs, atol=1e-8 * 500)
+
+
+def test_stuck_and_sliding_designs_equal_the_banded_ones():
+    ex = cf.paper.two_mass_example()
+    kw = dict(umax=ex.umax, friction=ex.friction, num_samples=400)
+    for d in (0.001, 0.1):  # hundreds of floor rows in play, none
+        res = cf.design_rest_to_rest(ex.sys, cf.rigid_translation(ex.sys, d), **kw)
+        ref = cf.design_rest_to_rest(ex.sys, cf.rigid_translation(ex.sys, d), solver="clarabel",
+                                     **kw)
+        assert res.solver == "highs-condensed" and ref.solver == "clarabel"
+        assert res.success and ref.success
+        assert abs(res.tf - ref.tf) <= 2e-7 * ref.tf
+        assert res.verification.linear_error <= 1e-12  # propagated independently
+
+
+def test_row_limit_hands_the_grid_over(monkeypatch):
+    monkeypatch.setattr(condensed, "MAX_ROW_FRACTION", 0.005)  # two rows at N = 400
+    lp = _paper_lp(0.01, True, "auto")
+    sol = lp.solve(0.2291, 400, exact=True)
+    assert sol.backend == "clarabel" and 400 in lp._condensed.banded
+    ref = _paper_lp(0.01, True, "clarabel").solve(0.2291, 400, exact=True)
+    np.testing.assert_allclose(sol.inputs, ref.inputs, atol=1e-6 * 500)
+
+
+def test_infeasible_reach_is_reported_by_both_forms():
+    # the breakaway force alone overshoots a tiny move in one long sample: no positive
+    # velocity profile exists at this t_f in either form
+    for solver in ("auto", "clarabel"):
+        lp = _paper_lp(1e-6, True, solver)
+        with pytest.raises(InfeasibleError):
+            lp.solve(1e-4, 400, exact=True)
+
+
+@settings(settings.get_profile("ci"), max_examples=20)
+@given(cases(max_masses=3, samples=(40, 100)), st.floats(0.9, 1.6))
+def test_random_chains_condensed_equals_banded(case, factor):
+    # the reference: the banded LP by HiGHS's dual simplex (another formulation, a vertex;
+    # Clarabel's interior point was seen to misjudge elastic reach values on these)
+    manoeuvre, auto = _case_lp(case, "auto")
+    _, banded = _case_lp(case, "highs")
+    tf, N = factor * manoeuvre.time_scale, case.num_samples
+    # sampled well enough for the input to shape every mode (else the design warns, and a
+    # sample interval of 20 periods of a stiff mode makes A_d's entries 1e5: no 1e-9 left)
+    assume(tf / N <= 0.5 * fastest_period(auto.plant.A))
+    outcomes = []
+    for lp in (auto, banded):
+        try:
+            outcomes.append(lp.solve(tf, N, derivative=True))
+        except InfeasibleError:
+            outcomes.append(None)
+        except cf.SolverError:
+            return  # the banded interior point failed here: nothing to compare
+    a, b = outcomes
+    assert (a is None) == (b is None)
+    if a is None or a.backend != "highs-condensed":
+        return  # (HiGHS gave up on the condensed form: the banded LP answered instead)
+    # the reach value each input really achieves, propagated step by step here: the
+    # condensed solution's is its reported value, and no lower than the reference's, to
+    # rounding amplified by the model's growth max_k |A_d^k| (scaled) and the penalty
+    # (on the final conditions the LPs keep: those implied by the others, to 1e-8 relative,
+    # are dropped, as the banded LP drops them; a sensitivity's then misses by up to that)
+    kept = auto._condensed.rows(tf, N, [])[2]
+    achieved = [_achieved_reach(lp, sol, tf, N, kept) for lp, sol in ((auto, a), (banded, b))]
+    As, power, growth = auto._scaled_model(tf, N)[0], np.eye(auto.plant.nstates), 1.0
+    for _ in range(N):
+        power = As @ power
+        growth = max(growth, np.abs(power).sum(axis=1).max())
+    tol = 1e-7 + auto.elastic_penalty * 1e-11 * growth
+    assert a.phi == pytest.approx(achieved[0], abs=tol)
+    assert achieved[0] >= achieved[1] - tol
+    if a.phi < 1.01:
+        return
+    # well above the minimum time the exact LP reaches the target: propagated here, the
+    # condensed design ends on it to rounding
+    try:
+        exact = auto.solve(tf, N, exact=True)
+    except InfeasibleError:
+        return  # (the elastic reach value misjudged a marginal case: nothing to check)
+    Ad, Bd = auto.discretize(tf / N)
+    x = auto.x0.copy()
+    for u in exact.inputs:
+        x = Ad @ x + Bd * (u - (auto.coulomb or 0.0))
+    fixed = auto.fixed_final
+    miss = np.abs((x - auto.xf)[fixed] / auto.state_scale[fixed])
+    assert miss[kept].max() <= 1e-12 * growth and miss.max() <= 1e-7
