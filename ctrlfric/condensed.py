@@ -96,25 +96,40 @@ class _Model:
         return condensed_final_response(As, Bs, bias, self.z0, self.N,
                                         np.arange(self.z0.size))
 
-    def states(self, w):
-        """States ``z_0..z_N`` (columns) of the inputs ``w``: block by block, each block
-        from the state at its start (sums in the order of the recursion's, no FFT)."""
+    def _forced(self, w):
+        """Each block's response to its own inputs, shape ``(blocks, K + 1, n)``."""
         N, K = self.N, self.K
         nb = -(-N // K)
         W = np.zeros(nb * K)
         W[:N] = w
-        W = W.reshape(nb, K)
-        forced = np.einsum("itn,bt->bin", self.local, W)  # (blocks, K + 1, n)
-        start = np.empty((nb, self.z0.size))
-        start[0] = self.z0
+        return np.einsum("itn,bt->bin", self.local, W.reshape(nb, K))
+
+    def block_states(self, w, starts, forced=None):
+        """``Z[b, i]``: the state ``i`` steps into block ``b`` from ``starts[b]``."""
+        forced = self._forced(w) if forced is None else forced
+        return np.einsum("inm,bm->bin", self.power, starts) + forced + self.drift[None]
+
+    def states(self, w):
+        """States ``z_0..z_N`` (columns) of the inputs ``w``: block by block, each block
+        from the state at its start (sums in the order of the recursion's, no FFT)."""
+        N, K = self.N, self.K
+        forced = self._forced(w)
+        nb = forced.shape[0]
+        starts = np.empty((nb, self.z0.size))
+        starts[0] = self.z0
         for b in range(1, nb):
-            start[b] = self.power[K] @ start[b - 1] + forced[b - 1, K] + self.drift[K]
-        z = (np.einsum("inm,bm->bin", self.power, start) + forced + self.drift[None])
-        out = np.empty((self.z0.size, N + 1))
-        out[:, :N] = z[:, :K].reshape(nb * K, -1)[:N].T
-        last = (N - 1) // K
-        out[:, N] = z[last, N - last * K]
-        return out
+            starts[b] = self.power[K] @ starts[b - 1] + forced[b - 1, K] + self.drift[K]
+        return sample_states(self.block_states(w, starts, forced), N, K)
+
+
+def sample_states(Z, N, K):
+    """The states ``z_0..z_N`` (columns) of block states ``Z`` (see ``block_states``)."""
+    nb = Z.shape[0]
+    out = np.empty((Z.shape[2], N + 1))
+    out[:, :N] = Z[:, :K].reshape(nb * K, -1)[:N].T
+    last = (N - 1) // K
+    out[:, N] = Z[last, N - last * K]
+    return out
 
 
 class _Rows:
@@ -277,10 +292,15 @@ class CondensedLP:
 
     def sample_rows(self, keys, model, N):
         """COO rows, constants and bounds of the sample rows ``keys``."""
-        coef, lower, upper = zip(*(self._sample_row(kind) for kind, _ in keys), strict=True)
-        ks = np.array([k for _, k in keys])
-        r, c, v, const = self._state_rows(model, N, np.asarray(coef), ks)
-        return r, c, v, const, np.asarray(lower), np.asarray(upper)
+        keys = np.asarray(keys, int).reshape(-1, 2)
+        kinds = self._sample_kinds()
+        table = [self._sample_row(kind) for kind in kinds]
+        which = np.searchsorted(kinds, keys[:, 0])
+        coef = np.array([t[0] for t in table])[which]
+        lower = np.array([t[1] for t in table])[which]
+        upper = np.array([t[2] for t in table])[which]
+        r, c, v, const = self._state_rows(model, N, coef, keys[:, 1])
+        return r, c, v, const, lower, upper
 
     def _sample_row(self, kind):
         """State coefficients, lower and upper bound (scaled) of a sample row's kind:
@@ -435,12 +455,13 @@ class CondensedLP:
         else:
             self.banded.add(N)
             return None
-        self._keep_basis(h, N, row_keys)
+        basis = h.getBasis()
+        self._keep_basis(basis, N, row_keys)
         # the rows met to rounding: the continuity rows, held to the simplex's tolerance,
         # would otherwise let the knots drift from the propagated inputs (1e-7 seen).  A
         # basis whose vertex leaves the bounds was accepted by HiGHS only within its
         # tolerance (an ill-conditioned chain, 6e-4 seen): the banded LP answers instead
-        x = _refine(h, A, const, lower, upper, x, lb, ub, tol)
+        x = _refine(basis, A, const, lower, upper, x, lb, ub, tol)
         if x is None:
             return None
         z = model.states(x[:N])
@@ -448,15 +469,50 @@ class CondensedLP:
         if derivative and not exact:
             y = np.asarray(h.getSolution().row_dual)
             step = DERIVATIVE_STEP * tf
-            (A2, const2, _, _), _, _, _ = self.rows(tf + step, N, keys, used=used)
-            drift = (A2 - A) @ x + (const2 - const)
-            dphi = float(y @ drift) / step
+            dphi = float(y @ self._drift(tf, step, N, x, model, keys, used)) / step
         return "optimal", x[:N], x[ia], x[isg], z, iterations, dphi
 
-    def _keep_basis(self, h, N, row_keys):
+    def _drift(self, tf, step, N, x, model, keys, used):
+        """Change of every row's activity (in the order of :meth:`rows`) when ``t_f``
+        moves by ``step`` with the columns ``x`` fixed: each row's state written from
+        its knot, as the row does, with the model at both times."""
+        lp = self.lp
+        K, nb, ia, isg, ncol = self.layout(N)
+        n = self.n
+        moved = _Model(lp, tf + step, N, K)
+        w = x[:N]
+        starts = np.vstack([model.z0, x[N:ia].reshape(nb - 1, n)])
+        Z0, Z1 = model.block_states(w, starts), moved.block_states(w, starts)
+
+        def at(Z, k, blocks=None):  # states at samples k from their blocks' knots
+            b = np.where(k < N, k // K, nb - 1) if blocks is None else blocks
+            return Z[b, k - b * K]
+
+        q = lp.fixed_final[used]
+        final = (at(Z1, np.array([N])) - at(Z0, np.array([N])))[0, q]
+        parts = [final, final]
+        k, s0, g0, _ = lp.cut_terms(tf, N)
+        if k.size:
+            _, s1, g1, _ = lp.cut_terms(tf + step, N)
+            wk = np.where(k < N, w[np.minimum(k, N - 1)], 0.0)
+            parts.append(np.einsum("ij,ij->i", s1, at(Z1, k)) + g1 * wk
+                         - np.einsum("ij,ij->i", s0, at(Z0, k)) - g0 * wk)
+        if lp.slew_rate is not None:
+            parts.append(np.zeros(N - 1))
+        if nb > 1:  # continuity: the next knot as reached over the block
+            b = np.arange(nb - 1)
+            parts.append((Z1[b, K] - Z0[b, K]).ravel())
+        if keys:
+            keys = np.asarray(keys, int).reshape(-1, 2)
+            kinds = self._sample_kinds()
+            coef = np.array([self._sample_row(kind)[0] for kind in kinds])
+            coef = coef[np.searchsorted(kinds, keys[:, 0])]
+            parts.append(np.einsum("ij,ij->i", coef, at(Z1, keys[:, 1]) - at(Z0, keys[:, 1])))
+        return np.concatenate(parts)
+
+    def _keep_basis(self, basis, N, row_keys):
         import highspy
 
-        basis = h.getBasis()
         cols, rows = list(basis.col_status), list(basis.row_status)
         kBasic = highspy.HighsBasisStatus.kBasic
         basic = cols.count(kBasic) + rows.count(kBasic)
@@ -510,7 +566,7 @@ def _load(A, const, lower, upper, c, lb, ub, tol, time_limit):
     return h
 
 
-def _refine(h, A, const, lower, upper, x, lb, ub, tol):
+def _refine(basis, A, const, lower, upper, x, lb, ub, tol):
     """The vertex of HiGHS's final basis, solved again from the rows themselves.
 
     HiGHS updates its primal values through the pivots and accepts them
@@ -529,10 +585,11 @@ def _refine(h, A, const, lower, upper, x, lb, ub, tol):
     import highspy
 
     status = highspy.HighsBasisStatus
-    basis = h.getBasis()
-    cols = np.flatnonzero([s == status.kBasic for s in basis.col_status])
-    at_lower = np.array([s == status.kLower for s in basis.row_status], dtype=bool)
-    at_upper = np.array([s == status.kUpper for s in basis.row_status], dtype=bool)
+    col_status = np.array([int(s) for s in basis.col_status])
+    row_status = np.array([int(s) for s in basis.row_status])
+    cols = np.flatnonzero(col_status == int(status.kBasic))
+    at_lower = row_status == int(status.kLower)
+    at_upper = row_status == int(status.kUpper)
     rows = np.flatnonzero(at_lower | at_upper)
     if not (cols.size and rows.size):
         return x  # a vertex of bounds alone: nothing to solve

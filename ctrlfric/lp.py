@@ -55,6 +55,7 @@ from dataclasses import dataclass
 import control as ct
 import numpy as np
 import scipy.sparse as sp
+from scipy.linalg import expm
 
 from .augmentation import NoAugmentation
 from .condensed import CondensedLP
@@ -74,6 +75,8 @@ ELASTIC_PENALTY = 1e3
 EXACT_TOLERANCE = 1e-7
 #: relative step in t_f of the forward difference of the LP rows (dphi/dt_f)
 DERIVATIVE_STEP = 1e-7
+#: steps within this relative distance of one discretised before are derived from it
+NEAR_STEP = 1e-6
 
 
 @dataclass
@@ -214,6 +217,7 @@ class RestToRestLP:
         self._solvers = SolverCache()
         self._condensed = None
         self._models = {}
+        self._steps = {}
         self.intersample = IntersampleGrid(plant.A, plant.B, plant.velocity_index)
         self.bound_grids = [IntersampleGrid(plant.A, plant.B, row=c)
                             for c, _, _ in self.state_bounds]
@@ -382,9 +386,27 @@ class RestToRestLP:
 
     # ------------------------------------------------------------------
     def discretize(self, dt):
-        """ZOH matrices ``(A_d, B_d)`` for step ``dt`` (Eq. 4), via python-control."""
+        """ZOH matrices ``(A_d, B_d)`` for step ``dt`` (Eq. 4), via python-control.
+
+        Within ``1e-6 dt`` of a step discretised before (the derivative's second
+        LP, the bracket's ends) the semigroup property gives them from that one:
+        ``[A_d(dt + d), B_d(dt + d)] = A_d(dt) [e^{A d}, int_0^d e^{A s} B ds]
+        + [0, B_d(dt)]``, exact up to rounding, with one small exponential.
+        """
+        for dt0, (Ad0, Bd0) in self._steps.items():
+            delta = dt - dt0
+            if abs(delta) <= NEAR_STEP * dt0:
+                n = Ad0.shape[0]
+                aug = np.zeros((n + 1, n + 1))
+                aug[:n, :n], aug[:n, n] = self.plant.A, self.plant.B
+                E = expm(aug * delta)
+                return Ad0 @ E[:n, :n], Ad0 @ E[:n, n] + Bd0
         sysd = ct.sample_system(self._continuous, dt, method="zoh")
-        return np.asarray(sysd.A), np.asarray(sysd.B).ravel()
+        Ad, Bd = np.asarray(sysd.A), np.asarray(sysd.B).ravel()
+        if len(self._steps) >= 8:
+            self._steps.pop(next(iter(self._steps)))
+        self._steps[float(dt)] = (Ad, Bd)
+        return Ad, Bd
 
     def _dynamics_pattern(self, N):
         """Row/column indices of the dynamics equality block (cached per N)."""

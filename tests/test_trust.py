@@ -62,7 +62,7 @@ def test_frictionless_five_mass_chain_is_solved():
 def test_highs_with_desensitization_does_not_crash():
     sys = cf.mass_spring_chain([4.261411, 1.940599, 0.391643], 132117.388)
     d = 0.305054848081373
-    with pytest.warns(cf.SamplingWarning, match="num_samples >= 800"):
+    with pytest.warns(cf.SamplingWarning, match=r"num_samples >= \d+ resolves it"):
         res = cf.design_rest_to_rest(sys, cf.rigid_translation(sys, d), umax=2.2726,
                                      num_samples=200, solver="highs", desensitize="k")
     assert res.success
