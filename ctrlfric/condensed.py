@@ -44,8 +44,10 @@ from .responses import condensed_final_response, implied_rows, impulse_responses
 __all__ = ["CondensedLP", "block_length"]
 
 #: rows in play above which a grid is handed to the banded interior-point LP, as a
-#: fraction of N (the sample rows of every kind together)
-MAX_ROW_FRACTION = 1.5
+#: fraction of the sample rows there are (N - 1 of every kind: the velocity floor, each
+#: state bound).  Rows hold at most K + n entries, so even all of them keep the simplex
+#: faster than the banded LP (1089 floor rows at N = 1600: 0.27 s against 0.39 s)
+MAX_ROW_FRACTION = 1.0
 #: rounds of row generation in one solve before the grid is handed over
 MAX_GENERATION_ROUNDS = 12
 #: relative step in t_f of the derivative's second assembly (as RestToRestLP's)
@@ -401,7 +403,7 @@ class CondensedLP:
 
         if N in self.banded:
             return None
-        limit = MAX_ROW_FRACTION * N
+        limit = MAX_ROW_FRACTION * (N - 1) * len(self._sample_kinds())
         if N not in self.working:
             seed = self._seed(N)
             if seed is None or len(seed) > limit:
@@ -549,6 +551,7 @@ def _load(A, const, lower, upper, c, lb, ub, tol, time_limit):
 
     h = _highs()
     h.setOptionValue("presolve", "off")
+    h.setOptionValue("threads", 1)  # sweeps run designs in parallel processes
     h.setOptionValue("simplex_scale_strategy", 0)
     h.setOptionValue("primal_feasibility_tolerance", tol)
     h.setOptionValue("dual_feasibility_tolerance", tol)

@@ -178,13 +178,15 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     num_samples : int, optional
         ``N``; default ``config.defaults['design.num_samples']`` (400).
     solver : {'auto', 'clarabel', 'highs'}, optional
-        LP backend.  ``'auto'`` (the default) solves each grid's LPs in the
-        paper's condensed form by HiGHS's warm-started dual simplex
-        (:mod:`ctrlfric.condensed`) while at most 200 sample rows are in play
-        (the body slides), and in the banded form by Clarabel's interior
-        point (:mod:`ctrlfric.lp`) where it sticks for long; ``'clarabel'``
-        and ``'highs'`` solve every LP banded (:mod:`ctrlfric.lpsolvers`).
-        ``DesignResult.solver`` names the backend of the design's LP.
+        LP backend.  ``'auto'`` (the default) solves the LPs in the paper's
+        condensed form (in blocks of about ``sqrt(N)`` samples, the sample
+        rows generated) by HiGHS's warm-started dual simplex
+        (:mod:`ctrlfric.condensed`), and a grid in the banded form by
+        Clarabel's interior point (:mod:`ctrlfric.lp`) when HiGHS fails
+        there; ``'clarabel'`` and ``'highs'`` solve every LP banded
+        (:mod:`ctrlfric.lpsolvers`).  ``DesignResult.solver`` names the
+        backend of the design's LP: ``'highs-condensed'``, ``'clarabel'`` or
+        ``'highs'``.
     tf_rtol : float, optional
         Relative tolerance of the minimum-time search (default 1e-7; the
         final time then sits so close to the minimum that the interior-point
@@ -229,13 +231,15 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     -------
     DesignResult
         ``tf`` exceeds the sampled minimum time by at most ``tf_rtol * tf``;
-        the LP that gives the input is solved to an absolute tolerance of
-        1e-12 (the search LPs to 1e-10) on states scaled by ``L`` and
-        ``L / T`` and inputs scaled by ``max|u|``, so the final-state error
-        of the returned input (independently propagated) is typically 1e-10
-        to 1e-8 of the move length whatever its size, at most 3e-7 on the
-        paper's 24 designs at N = 400 (a desensitized design with cut rows);
-        the verification accepts up to 1e-6.
+        the LPs are solved on states scaled by ``L`` and ``L / T`` and
+        inputs scaled by ``max|u|``, whatever the move's size.  With
+        ``solver='auto'`` the design's input is a simplex vertex solved
+        again from its rows, and its final-state error (independently
+        propagated) is 3e-14 to 1.4e-13 of the move length on the paper's
+        20 designs at N = 400; a banded LP (``'clarabel'``, or a grid handed
+        over) is solved to an absolute tolerance of 1e-12 (its search LPs to
+        1e-10), typically 1e-10 to 1e-8, at most 3e-7 seen (a desensitized
+        design with cut rows).  The verification accepts up to 1e-6.
         ``success`` is False (with a :class:`VerificationWarning`) when any
         independent check misses its threshold (listed in
         :func:`ctrlfric.verify.verify_input`: ``1e-6 L`` in the stick-slip

@@ -206,6 +206,8 @@ class RestToRestLP:
         self.state_bounds = [(np.asarray(c, float), float(lo), float(hi))
                              for c, lo, hi in state_bounds]
         self.slew_rate = None if slew_rate is None else float(slew_rate)
+        self._bound_scales = [float(np.max(np.abs(c * self.state_scale)))
+                              for c, _, _ in self.state_bounds]
         if condense:
             bounded = [int(i) for c, _, _ in self.state_bounds for i in np.flatnonzero(c)]
             self.tracked, self.condensed = tracked_states(plant.A, plant.velocity_index,
@@ -218,6 +220,7 @@ class RestToRestLP:
         self._condensed = None
         self._models = {}
         self._steps = {}
+        self._cut_terms = {}
         self.intersample = IntersampleGrid(plant.A, plant.B, plant.velocity_index)
         self.bound_grids = [IntersampleGrid(plant.A, plant.B, row=c)
                             for c, _, _ in self.state_bounds]
@@ -276,7 +279,7 @@ class RestToRestLP:
 
     def bound_scale(self, b):
         """``r = max |c_i D_i|`` of state bound ``b``: its rows are divided by it."""
-        return float(np.max(np.abs(self.state_bounds[b][0] * self.state_scale)))
+        return self._bound_scales[b]
 
     def cut_terms(self, tf, N, keys=False):
         """The cut rows at ``N`` as ``state_coef . z_k + input_coef w_k + sigma >= bound``.
@@ -297,6 +300,19 @@ class RestToRestLP:
             ``('breakaway', k)`` or ``('bound', b, k, fraction, side)``.
         """
         cuts = self.cuts.get(N) or CutSet(0)
+        # kept for the last few final times: each LP reads them up to three times
+        key = (float(tf), int(N), len(cuts.velocity), len(cuts.breakaway), len(cuts.bounds))
+        hit = self._cut_terms.get(key)
+        if hit is None:
+            hit = self._cut_terms_at(tf, N)
+            if len(self._cut_terms) >= 8:
+                self._cut_terms.pop(next(iter(self._cut_terms)))
+            self._cut_terms[key] = hit
+        return hit if keys else hit[:4]
+
+    def _cut_terms_at(self, tf, N):
+        """:meth:`cut_terms` computed, with the keys."""
+        cuts = self.cuts.get(N) or CutSet(0)
         plant, D, s = self.plant, self.state_scale, self.input_scale
         vel = plant.velocity_index
         terms, names = [], []
@@ -312,10 +328,15 @@ class RestToRestLP:
             terms.append((k, plant.A[vel] * D / (plant.input_gain * s), 1.0,
                           self.breakaway_force / s))
             names.append(("breakaway", k))
-        for b, k, fraction in sorted(cuts.bounds):  # lower <= c . x(t_k + tau) <= upper
+        bounds = sorted(cuts.bounds)  # lower <= c . x(t_k + tau) <= upper
+        rows = {}  # each bound's rows at its cut points, one batch of exponentials
+        for b in {cut[0] for cut in bounds}:
+            fractions = [f for bb, _, f in bounds if bb == b]
+            rows[b] = iter(zip(*self.bound_grids[b].rows_at(tf / N, fractions), strict=True))
+        for b, k, fraction in bounds:
             _, lo, hi = self.state_bounds[b]
             r = self.bound_scale(b)
-            c, g = self.bound_grids[b].row_at(tf / N, fraction)
+            c, g = next(rows[b])
             if np.isfinite(lo):
                 terms.append((k, c * D / r, g * s / r, (lo + g * fc) / r))
                 names.append(("bound", b, k, fraction, -1))
@@ -329,7 +350,7 @@ class RestToRestLP:
                    np.asarray(input_coef, float), np.asarray(bound, float))
         else:
             out = np.zeros(0, int), np.zeros((0, n)), np.zeros(0), np.zeros(0)
-        return out + (names,) if keys else out
+        return out + (names,)
 
     def _cut_rows(self, tf, N, nvar):
         """Elastic inequality rows ``A x <= b`` beyond the paper's (scaled), or None.
