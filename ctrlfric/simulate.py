@@ -412,7 +412,10 @@ def simulate_friction(sys, time, inputs, friction=None, initial_state=0, *, x0=N
                 kind = "breakaway"
             else:
                 x[vel] = 0.0
-                new = modes.after_zero_velocity(x, uk)
+                # at rest at the final time the input has ended (it is off after t_f):
+                # the body stays ('stick') unless the springs alone break it away
+                final = k == u.size - 1 and remaining - tau <= 1e-14 * (t[-1] - t[0])
+                new = modes.after_zero_velocity(x, 0.0 if final else uk)
                 kind = "stick" if new == STUCK else "reversal"
             events.append((float(tk + tau), kind))
             zero_run = zero_run + 1 if tau == 0 else 0

@@ -93,12 +93,12 @@ pd.DataFrame(rows, columns=["method", "t_f [s]", "solve [s]", "residual energy [
 # The table below is the stored output of one run (its first line gives the
 # date and the machine), not a run at build time:
 #
-# ```{literalinclude} ../benchmarks/results/casadi_2026-12-15.txt
+# ```{literalinclude} ../benchmarks/results/casadi_2026-12-15_condensed.txt
 # :language: text
 # ```
 #
 # On this run IPOPT, from a good initial guess, found the global optimum in
-# 8 of the 10 cases, 5 to 120 times slower than ctrlfric; at `N = 400` it
+# 8 of the 10 cases, 14 to 310 times slower than ctrlfric; at `N = 400` it
 # stopped in a local optimum 4.3 % slower for the 10 cm bipolar move, and
 # reported the 1 mm positive-pulse problem infeasible.  (Where it agrees,
 # its `t_f` can lie a few `1e-7` below ctrlfric's bracket: RK4 integrates

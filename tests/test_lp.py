@@ -96,3 +96,20 @@ def test_highs_time_limit_is_a_solver_error():
     with pytest.raises(cf.SolverError, match="Time limit"):
         lp.solve(0.5, 400, exact=True, time_limit=1e-7)
     assert lp.solve(0.5, 400, exact=True, time_limit=60).inputs.size == 400
+
+
+def test_near_steps_are_discretised_exactly_from_the_last_one():
+    # the semigroup shortcut against the zero-order hold written here (scipy's expm of the
+    # augmented matrix), at a step 1e-7 from one discretised before and at a far one
+    from scipy.linalg import expm
+
+    lp = _desensitized_lp(True)
+    A, B = lp.plant.A, lp.plant.B
+    n = A.shape[0]
+    for dt in (1e-3, 1e-3 * (1 + 1e-7), 1e-3 * (1 - 3e-7), 2e-3):
+        Ad, Bd = lp.discretize(dt)
+        M = np.zeros((n + 1, n + 1))
+        M[:n, :n], M[:n, n] = A * dt, B * dt
+        E = expm(M)
+        np.testing.assert_allclose(Ad, E[:n, :n], rtol=0, atol=1e-13 * np.abs(E).max())
+        np.testing.assert_allclose(Bd, E[:n, n], rtol=0, atol=1e-13 * np.abs(E[:n, n]).max())

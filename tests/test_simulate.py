@@ -155,3 +155,14 @@ def test_a_breakaway_that_the_force_barely_reaches_is_found_by_both_simulators()
             < fr.static and t < t_stick + 0.02:
         x, t = step @ x, t + 1e-6
     assert t == pytest.approx(t_break, abs=2e-6)
+
+
+@pytest.mark.parametrize("t1", [0.3, 0.7, 1.0])
+def test_arrival_at_rest_at_the_final_time_is_a_stick(t1):
+    # push 2 N then -1 N on a 1 kg body with f_c = 0.5 N: +-1.5 m/s^2, at rest again at
+    # 2 t1 exactly, 1.5 t1^2 further (closed form).  The input ends there, so the body
+    # sticks; the -1 N still applied at that instant would have reversed it
+    sys = cf.mass_spring_chain([1.0], [])
+    res = cf.simulate_friction(sys, [0, t1, 2 * t1], [2.0, -1.0], cf.Friction(0.6, 0.5))
+    assert res.events == [(pytest.approx(2 * t1, rel=1e-12), "stick")]
+    np.testing.assert_allclose(res.final_state, [1.5 * t1 ** 2, 0.0], atol=1e-12)

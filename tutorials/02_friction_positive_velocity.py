@@ -56,7 +56,8 @@ print(res.summary())
 #
 # ctrlfric runs the input through an exact stick-slip simulation of Eqs. 1-3
 # (it detects every stop and breakaway).  For this long move the velocity
-# never reaches zero, so the simulation agrees with the LP's linear
+# reaches zero only at the final time, where the body comes to rest (the one
+# event, a "stick" at t_f), so the simulation agrees with the LP's linear
 # prediction:
 
 # %%
@@ -73,8 +74,9 @@ print("stick and slip events:", sim.events)
 print("first force", res.inputs[0], "N >= static friction", friction.static, "N")
 
 # %%
-# answer check: no stop, a breakaway first force, and the target reached
-assert not sim.events and sim.states[2, 1:-1].min() > 0
+# answer check: no stop before t_f, a breakaway first force, and the target reached
+assert [kind for _, kind in sim.events] == ["stick"]
+assert abs(sim.events[0][0] - res.tf) < 1e-9 * res.tf and sim.states[2, 1:-1].min() > 0
 assert res.inputs[0] >= friction.static
 assert np.allclose(sim.final_state, res.final_state, atol=1e-6 * 0.1)
 
