@@ -21,17 +21,21 @@ HiGHS's dual simplex (:mod:`highspy`) solves each LP warm from the basis of
 the previous LP on the same grid: a few milliseconds at ``N = 400`` against
 the banded interior-point LP's 10 to 25 (:mod:`ctrlfric.lp`), which remains
 the fallback (:meth:`CondensedLP.solve` returns None) when the simplex
-fails or more than ``MAX_ROW_FRACTION N`` rows are in play.
+fails, its vertex leaves the bounds, or more than ``MAX_ROW_FRACTION`` of
+the sample rows are in play.
 
 The solution is a vertex, and the basic columns are solved once more from
 the rows themselves, so the inputs, propagated through the LP's discrete
 model, meet the rows to rounding: the final-state error of a design is
-about 1e-13 of the move length (the simplex's own tolerance, 1e-10 on the
-scaled rows, is the smallest HiGHS accepts).
+3e-14 to 1.4e-13 of the move length on the paper's designs (the simplex's
+own tolerance, 1e-10 on the scaled rows, is the smallest HiGHS accepts).
+On a chain whose sampled model grows a state by ``g = max_k |A_d^k|``
+(scaled), rounding grows by ``g`` too.
 
 The derivative ``dphi/dt_f`` of the reach value comes from the row duals
-(envelope theorem): with the solution fixed, the rows are assembled again at
-``t_f (1 + 1e-7)`` and their activities differenced.
+(envelope theorem): with the solution fixed, every row's state is written
+again from its knot with the model at ``t_f (1 + 1e-7)`` and the row
+activities are differenced.
 """
 
 import numpy as np
@@ -50,7 +54,7 @@ __all__ = ["CondensedLP", "block_length"]
 MAX_ROW_FRACTION = 1.0
 #: rounds of row generation in one solve before the grid is handed over
 MAX_GENERATION_ROUNDS = 12
-#: relative step in t_f of the derivative's second assembly (as RestToRestLP's)
+#: relative step in t_f of the derivative's difference (as RestToRestLP's)
 DERIVATIVE_STEP = 1e-7
 
 
@@ -393,11 +397,12 @@ class CondensedLP:
         Returns
         -------
         (status, w, alpha, sigma, z, iterations, dphi_dtf) or None
-            ``status`` 'optimal' or 'infeasible'; ``w`` the scaled inputs;
-            ``z`` the scaled states at the samples (propagated from ``w``);
-            ``dphi_dtf`` when asked for (reach form).  None when this grid is
-            better solved banded (too many rows in play, or the simplex
-            failed): the caller solves it so.
+            ``status`` 'optimal'; ``w`` the scaled inputs; ``z`` the scaled
+            states at the samples (propagated from ``w``); ``dphi_dtf`` when
+            asked for (reach form).  None when the banded LP is to answer:
+            HiGHS found the LP infeasible or failed, its vertex left the
+            bounds, or too many rows are in play (the grid is then handed
+            over for good).
         """
         import highspy
 
@@ -433,9 +438,10 @@ class CondensedLP:
                 h.run()
                 iterations += int(h.getInfo().simplex_iteration_count)
                 status = h.getModelStatus()
-            if status == highspy.HighsModelStatus.kInfeasible:
-                return "infeasible", None, None, None, None, iterations, None
             if status != highspy.HighsModelStatus.kOptimal:
+                # an infeasible claim is rare (the rows are elastic but for the sample
+                # rows) and HiGHS was seen to make it wrongly on an ill-conditioned chain
+                # (a six-mass chain the reference LP solves): the banded LP decides
                 return None
             x = np.asarray(h.getSolution().col_value)
             z = model.states(x[:N])

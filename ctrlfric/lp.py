@@ -626,9 +626,7 @@ class RestToRestLP:
                                     time_limit=time_limit)
         if out is None:
             return None
-        status, w, alpha, sigma, z, iterations, dphi = out
-        if status == "infeasible":
-            raise self._infeasible(tf, N, exact, "HiGHS: infeasible")
+        _, w, alpha, sigma, z, iterations, dphi = out
         sol = self._sampled(tf, N, exact, w, z, alpha, sigma, "HiGHS: optimal", iterations)
         sol.backend, sol.dphi_dtf = "highs-condensed", dphi
         return sol
