@@ -24,7 +24,7 @@ from collections import Counter
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
 
-from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import HealthCheck, given, seed, settings  # noqa: E402
 from oracles import classify, refusal_is_false, rigid_time  # noqa: E402
 from test_property import cases  # noqa: E402
 
@@ -45,6 +45,7 @@ def main():
     seconds = []
     shown = []
 
+    @seed(args.seed)  # the same --seed draws the same cases
     @settings(max_examples=args.cases, deadline=None, database=None, derandomize=False,
               suppress_health_check=list(HealthCheck))
     @given(cases(max_masses=args.max_masses, samples=tuple(args.samples)))
@@ -74,9 +75,6 @@ def main():
                   f"{' positive' if case.positive else ''}"
                   f"{' desensitized' if case.desensitize else ''}", flush=True)
 
-    import random
-
-    random.seed(args.seed)
     started = time.perf_counter()
     run()
     total = time.perf_counter() - started

@@ -21,8 +21,8 @@ HiGHS's dual simplex (:mod:`highspy`) solves each LP warm from the basis of
 the previous LP on the same grid: a few milliseconds at ``N = 400`` against
 the banded interior-point LP's 10 to 25 (:mod:`ctrlfric.lp`), which remains
 the fallback (:meth:`CondensedLP.solve` returns None) when the simplex
-fails, its vertex leaves the bounds, or more than ``MAX_ROW_FRACTION`` of
-the sample rows are in play.
+fails or calls the LP infeasible, its vertex leaves the bounds, or more
+than ``MAX_ROW_FRACTION`` of the sample rows are in play.
 
 The solution is a vertex, and the basic columns are solved once more from
 the rows themselves, so the inputs, propagated through the LP's discrete

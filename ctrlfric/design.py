@@ -181,12 +181,12 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
         LP backend.  ``'auto'`` (the default) solves the LPs in the paper's
         condensed form (in blocks of about ``sqrt(N)`` samples, the sample
         rows generated) by HiGHS's warm-started dual simplex
-        (:mod:`ctrlfric.condensed`), and a grid in the banded form by
-        Clarabel's interior point (:mod:`ctrlfric.lp`) when HiGHS fails
-        there; ``'clarabel'`` and ``'highs'`` solve every LP banded
-        (:mod:`ctrlfric.lpsolvers`).  ``DesignResult.solver`` names the
-        backend of the design's LP: ``'highs-condensed'``, ``'clarabel'`` or
-        ``'highs'``.
+        (:mod:`ctrlfric.condensed`), and an LP in the banded form by
+        Clarabel's interior point (:mod:`ctrlfric.lp`) where HiGHS fails,
+        calls it infeasible or its vertex leaves the bounds; ``'clarabel'``
+        and ``'highs'`` solve every LP banded (:mod:`ctrlfric.lpsolvers`).
+        ``DesignResult.solver`` names the backend of the design's LP:
+        ``'highs-condensed'``, ``'clarabel'`` or ``'highs'``.
     tf_rtol : float, optional
         Relative tolerance of the minimum-time search (default 1e-7; the
         final time then sits so close to the minimum that the interior-point
