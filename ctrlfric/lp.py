@@ -14,7 +14,10 @@ constant bias ``f_c`` and the problem is linear:
 * input bounds ``u_min <= u_k <= u_max`` (Eq. 13, or Eq. 16 with
   ``u_min = 0``).
 
-The paper condenses the states away (Eqs. 7 and 12).  Here the states stay as
+The paper condenses the states away (Eqs. 7 and 12); :mod:`ctrlfric.condensed`
+solves that form (in blocks, its sample rows generated) by HiGHS's dual
+simplex, and :meth:`RestToRestLP.solve` with ``solver='auto'`` (the default)
+tries it first.  This module's own form, the *banded* one, keeps the states as
 variables: the constraint matrix is then banded and sparse, the velocity
 constraints become simple bounds, and an interior-point solver's work grows
 linearly with ``N``.  The two forms have the same feasible inputs.
@@ -133,7 +136,10 @@ class RestToRestLP:
     breakaway_margin : float
         ``eps`` of Eq. (11) relative to ``max(|umin|, |umax|)``.
     solver, tol : str, float
-        LP backend and its absolute tolerance (see :mod:`ctrlfric.lpsolvers`).
+        LP backend and its absolute tolerance: ``'auto'`` (the condensed form
+        of :mod:`ctrlfric.condensed` first, the banded one by Clarabel where it
+        defers), or a banded backend of :mod:`ctrlfric.lpsolvers`
+        (``'clarabel'``, the default here, or ``'highs'``).
     exact_tol : float, optional
         Tolerance of the exact LP (default ``tol``).  The dynamics rows'
         residuals add up over the ``N`` steps in the final state of the
