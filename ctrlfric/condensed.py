@@ -43,7 +43,7 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
 from .lpsolvers import HIGHS_MIN_TOL
-from .responses import condensed_final_response, implied_rows, impulse_responses
+from .responses import condensed_final_response, impulse_responses
 
 __all__ = ["CondensedLP", "block_length"]
 
@@ -96,11 +96,10 @@ class _Model:
         #: t-th input
         self.local = np.where((lag >= 0)[:, :, None], self.P[np.clip(lag, 0, K - 1)], 0.0)
 
-    def final_response(self):
-        """``(G, h)``: ``z_N = G w + h`` (``G`` of shape ``(n, N)``)."""
+    def final_response(self, rows):
+        """``(G, h)``: the states ``rows`` at step ``N`` are ``G w + h``."""
         As, Bs, bias = self._model
-        return condensed_final_response(As, Bs, bias, self.z0, self.N,
-                                        np.arange(self.z0.size))
+        return condensed_final_response(As, Bs, bias, self.z0, self.N, rows)
 
     def _forced(self, w):
         """Each block's response to its own inputs, shape ``(blocks, K + 1, n)``."""
@@ -204,6 +203,11 @@ class CondensedLP:
         alpha = N + (blocks - 1) * self.n
         return K, blocks, alpha, alpha + 1, alpha + 2
 
+    def block_of(self, N, ks):
+        """The block of each sample ``ks`` (``N``, the final state, in the last)."""
+        K, nb = self.layout(N)[:2]
+        return np.where(ks < N, ks // K, nb - 1)
+
     def _state_rows(self, model, N, S, ks, blocks=None):
         """``S[i] . z_{k_i}`` as COO ``(rows, cols, vals)`` and constants.
 
@@ -216,7 +220,7 @@ class CondensedLP:
         n = self.n
         S = np.atleast_2d(np.asarray(S, float))
         ks = np.asarray(ks, int)
-        b = np.where(ks < N, ks // K, nb - 1) if blocks is None else np.asarray(blocks, int)
+        b = self.block_of(N, ks) if blocks is None else np.asarray(blocks, int)
         i = ks - b * K
         SA = np.einsum("mn,mnp->mp", S, model.power[i])
         const = np.einsum("mn,mn->m", S, model.drift[i])
@@ -238,7 +242,7 @@ class CondensedLP:
         sample rows ``keys`` (in that order).
 
         ``used`` forces the final conditions kept (by default those
-        :func:`~ctrlfric.responses.implied_rows` does not drop).
+        :meth:`~ctrlfric.lp.RestToRestLP.kept_final_rows` keeps).
 
         Returns
         -------
@@ -298,15 +302,18 @@ class CondensedLP:
 
     def sample_rows(self, keys, model, N):
         """COO rows, constants and bounds of the sample rows ``keys``."""
+        samples, coef, lower, upper = self._sample_table(keys)
+        r, c, v, const = self._state_rows(model, N, coef, samples)
+        return r, c, v, const, lower, upper
+
+    def _sample_table(self, keys):
+        """Samples, state coefficients, lower and upper bounds of the rows ``keys``."""
         keys = np.asarray(keys, int).reshape(-1, 2)
         kinds = self._sample_kinds()
-        table = [self._sample_row(kind) for kind in kinds]
         which = np.searchsorted(kinds, keys[:, 0])
-        coef = np.array([t[0] for t in table])[which]
-        lower = np.array([t[1] for t in table])[which]
-        upper = np.array([t[2] for t in table])[which]
-        r, c, v, const = self._state_rows(model, N, coef, keys[:, 1])
-        return r, c, v, const, lower, upper
+        coef, lower, upper = (np.array(column)[which] for column in
+                              zip(*(self._sample_row(kind) for kind in kinds), strict=True))
+        return keys[:, 1], coef, lower, upper
 
     def _sample_row(self, kind):
         """State coefficients, lower and upper bound (scaled) of a sample row's kind:
@@ -327,16 +334,9 @@ class CondensedLP:
     def _final_rows(self, model, N):
         """Positions in ``fixed_final`` of the final conditions kept (as the banded LP)."""
         lp = self.lp
-        fixed = lp.fixed_final
-        candidates = ~np.isin(fixed, lp.tracked) & (lp.final_box == 0)
-        if not candidates.any():
-            return np.arange(fixed.size)
-        D = lp.state_scale
-        z0, zf = lp.x0 / D, lp.xf / D
-        G, h = model.final_response()
-        offsets = np.column_stack([(h - z0)[fixed], (zf - z0)[fixed]])
-        G = G[fixed]
-        return np.flatnonzero(~implied_rows(G, offsets, candidates=candidates))
+        if not lp.implied_candidates.any():
+            return np.arange(lp.fixed_final.size)
+        return lp.kept_final_rows(*model.final_response(lp.fixed_final))
 
     def _columns(self, N, exact):
         """Cost and bounds: scaled inputs (Eqs. 11, 13, 16), knots, alpha, sigma."""
@@ -492,8 +492,8 @@ class CondensedLP:
         starts = np.vstack([model.z0, x[N:ia].reshape(nb - 1, n)])
         Z0, Z1 = model.block_states(w, starts), moved.block_states(w, starts)
 
-        def at(Z, k, blocks=None):  # states at samples k from their blocks' knots
-            b = np.where(k < N, k // K, nb - 1) if blocks is None else blocks
+        def at(Z, k):  # states at samples k from their blocks' knots
+            b = self.block_of(N, k)
             return Z[b, k - b * K]
 
         q = lp.fixed_final[used]
@@ -511,11 +511,8 @@ class CondensedLP:
             b = np.arange(nb - 1)
             parts.append((Z1[b, K] - Z0[b, K]).ravel())
         if keys:
-            keys = np.asarray(keys, int).reshape(-1, 2)
-            kinds = self._sample_kinds()
-            coef = np.array([self._sample_row(kind)[0] for kind in kinds])
-            coef = coef[np.searchsorted(kinds, keys[:, 0])]
-            parts.append(np.einsum("ij,ij->i", coef, at(Z1, keys[:, 1]) - at(Z0, keys[:, 1])))
+            samples, coef, _, _ = self._sample_table(keys)
+            parts.append(np.einsum("ij,ij->i", coef, at(Z1, samples) - at(Z0, samples)))
         return np.concatenate(parts)
 
     def _keep_basis(self, basis, N, row_keys):

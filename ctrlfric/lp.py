@@ -224,7 +224,6 @@ class RestToRestLP:
         self._pattern = {}
         self._solvers = SolverCache()
         self._condensed = None
-        self._models = {}
         self._steps = {}
         self._cut_terms = {}
         self.intersample = IntersampleGrid(plant.A, plant.B, plant.velocity_index)
@@ -234,6 +233,9 @@ class RestToRestLP:
         self.single_state_bounds = {b for b, (c, _, _) in enumerate(self.state_bounds)
                                     if np.count_nonzero(c) == 1}
         self.cuts = {}
+        #: final conditions that may be dropped as implied: condensed states, no box
+        self.implied_candidates = (~np.isin(self.fixed_final, self.tracked)
+                                   & (self.final_box == 0))
 
     @classmethod
     def for_manoeuvre(cls, manoeuvre, augmentation=None, **settings):
@@ -415,13 +417,17 @@ class RestToRestLP:
     def discretize(self, dt):
         """ZOH matrices ``(A_d, B_d)`` for step ``dt`` (Eq. 4), via python-control.
 
-        Within ``1e-6 dt`` of a step discretised before (the derivative's second
-        LP, the bracket's ends) the semigroup property gives them from that one:
+        The last few steps are kept (a search solves several LPs, and their
+        derivatives, at one ``t_f``).  Within ``1e-6 dt`` of a step discretised
+        before (the derivative's second LP, the bracket's ends) the semigroup
+        property gives them from that one:
         ``[A_d(dt + d), B_d(dt + d)] = A_d(dt) [e^{A d}, int_0^d e^{A s} B ds]
         + [0, B_d(dt)]``, exact up to rounding, with one small exponential.
         """
         for dt0, (Ad0, Bd0) in self._steps.items():
             delta = dt - dt0
+            if delta == 0.0:
+                return Ad0, Bd0
             if abs(delta) <= NEAR_STEP * dt0:
                 n = Ad0.shape[0]
                 aug = np.zeros((n + 1, n + 1))
@@ -454,20 +460,12 @@ class RestToRestLP:
         return rows, cols
 
     def _scaled_model(self, tf, N):
-        """Scaled ZOH model ``z_{k+1} = As z_k + Bs u_k + bias`` of every state (the
-        last few kept: a search solves several LPs, and its derivatives, at one t_f)."""
-        key = (float(tf), int(N))
-        hit = self._models.get(key)
-        if hit is not None:
-            return hit
+        """Scaled ZOH model ``z_{k+1} = As z_k + Bs u_k + bias`` of every state."""
         Ad, Bd = self.discretize(tf / N)
         D = self.state_scale
         As = (Ad * D[None, :]) / D[:, None]
         Bs = Bd * self.input_scale / D
         bias = -Bd * (self.coulomb or 0.0) / D
-        if len(self._models) >= 8:
-            self._models.pop(next(iter(self._models)))
-        self._models[key] = (As, Bs, bias)
         return As, Bs, bias
 
     def _final_rows(self, As, Bs, bias, z0, zf, N, nvar, used=None):
@@ -490,10 +488,7 @@ class RestToRestLP:
         if not in_tracked.all():
             G, h = condensed_final_response(As, Bs, bias, z0, N, fixed)
             if keep is None:
-                offsets = np.column_stack([h - z0[fixed], (zf - z0)[fixed]])
-                implied = implied_rows(G, offsets,
-                                       candidates=~in_tracked & (self.final_box == 0))
-                used = np.flatnonzero(~implied)
+                used = self.kept_final_rows(G, h)
             else:  # the same rows as an earlier build (the derivative's moved LP)
                 used = np.asarray(keep)
         ft = np.flatnonzero(in_tracked[used])
@@ -508,6 +503,18 @@ class RestToRestLP:
         hu = h[used].copy()
         hu[ft] = 0.0
         return F, hu, used
+
+    def kept_final_rows(self, G, h):
+        """Positions in ``fixed_final`` of the final conditions kept, both LP forms.
+
+        ``z_N[fixed] = G w + h`` (scaled); a condition on a state outside
+        ``tracked`` with no tolerance box is dropped when the others imply it
+        (:func:`implied_rows`, candidates :attr:`implied_candidates`).
+        """
+        fixed = self.fixed_final
+        z0, zf = self.x0 / self.state_scale, self.xf / self.state_scale
+        offsets = np.column_stack([h - z0[fixed], (zf - z0)[fixed]])
+        return np.flatnonzero(~implied_rows(G, offsets, candidates=self.implied_candidates))
 
     def build(self, tf, N, exact=False, final_rows=None):
         """Assemble the scaled LP at final time ``tf`` with ``N`` samples.

@@ -28,13 +28,19 @@ def _paper_lp(d, positive, solver, **kw):
                                       solver=solver, tol=1e-10, exact_tol=1e-12, **kw)
 
 
+def _final_state(lp, inputs, tf, N):
+    """The inputs propagated step by step here (physical units), from the LP's start."""
+    Ad, Bd = lp.discretize(tf / N)
+    x = lp.x0.copy()
+    for u in inputs:
+        x = Ad @ x + Bd * (u - (lp.coulomb or 0.0))
+    return x
+
+
 def _achieved_reach(lp, sol, tf, N, kept):
     """``max_alpha alpha - rho max(|z_N - z_0 - alpha (z_f - z_0)| - box)^+`` of the
     solution's inputs, propagated step by step (scaled final states ``kept``)."""
-    Ad, Bd = lp.discretize(tf / N)
-    x = lp.x0.copy()
-    for u in sol.inputs:
-        x = Ad @ x + Bd * (u - (lp.coulomb or 0.0))
+    x = _final_state(lp, sol.inputs, tf, N)
     D, fixed = lp.state_scale, lp.fixed_final[kept]
     moved, delta = ((x - lp.x0) / D)[fixed], ((lp.xf - lp.x0) / D)[fixed]
     box = lp.final_box[kept]
@@ -212,10 +218,7 @@ def test_random_chains_condensed_equals_banded(case, factor):
         exact = auto.solve(tf, N, exact=True)
     except InfeasibleError:
         return  # (the elastic reach value misjudged a marginal case: nothing to check)
-    Ad, Bd = auto.discretize(tf / N)
-    x = auto.x0.copy()
-    for u in exact.inputs:
-        x = Ad @ x + Bd * (u - (auto.coulomb or 0.0))
+    x = _final_state(auto, exact.inputs, tf, N)
     fixed = auto.fixed_final
     miss = np.abs((x - auto.xf)[fixed] / auto.state_scale[fixed])
     assert miss[kept].max() <= 1e-12 * growth and miss.max() <= 1e-7
