@@ -29,7 +29,8 @@ from scipy.linalg import expm
 
 from .equivalent import stuck_intervals
 
-__all__ = ["IntersampleGrid", "CutSet", "find_cuts", "find_bound_cuts", "fastest_period"]
+__all__ = ["IntersampleGrid", "CutSet", "find_cuts", "find_bound_cuts", "fastest_period",
+           "expm_batch"]
 
 #: sub-sample points per period of the fastest mode
 POINTS_PER_PERIOD = 16
