@@ -17,6 +17,11 @@ coarser grid's), the inputs are propagated, and the rows they violate are
 added, until none is.  A relaxation's optimum that meets every row is the
 optimum of the whole LP, and a relaxation's reach value bounds the whole
 LP's from above, so a final time it rejects is rejected by the whole LP too.
+Where the design asks for it (``RestToRestLP.inline_bound_cuts``), the
+state-bound points *between* the samples that a relaxation passes
+(:func:`ctrlfric.intersample.bound_cuts`) join in the same way, as cut rows
+of the grid: near the minimum time only, since their active set shifts with
+``t_f`` and every shift costs a pivot per interval of an active arc.
 HiGHS's dual simplex (:mod:`highspy`) solves each LP warm from the basis of
 the previous LP on the same grid: a few milliseconds at ``N = 400`` against
 the banded interior-point LP's 10 to 25 (:mod:`ctrlfric.lp`), which remains
@@ -42,6 +47,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
+from .intersample import bound_cuts
 from .lpsolvers import HIGHS_MIN_TOL
 from .responses import condensed_final_response, impulse_responses
 
@@ -52,8 +58,9 @@ __all__ = ["CondensedLP", "block_length"]
 #: state bound).  Rows hold at most K + n entries, so even all of them keep the simplex
 #: faster than the banded LP (1089 floor rows at N = 1600: 0.27 s against 0.39 s)
 MAX_ROW_FRACTION = 1.0
-#: rounds of row generation in one solve before the grid is handed over
-MAX_GENERATION_ROUNDS = 12
+#: rounds of row generation in one solve before the grid is handed over (sample rows
+#: and, near the minimum time, state-bound cuts: 6 rounds at most on bench_constraints)
+MAX_GENERATION_ROUNDS = 16
 #: relative step in t_f of the derivative's difference (as RestToRestLP's)
 DERIVATIVE_STEP = 1e-7
 
@@ -270,13 +277,9 @@ class CondensedLP:
                      -np.inf if sign > 0 else -box, box if sign > 0 else np.inf)
         row_keys = [("final+", int(i)) for i in used] + [("final-", int(i)) for i in used]
         # cuts (elastic): state_coef . z_k + input_coef w_k + sigma >= bound
-        k, state_coef, input_coef, bound, cut_keys = lp.cut_terms(tf, N, keys=True)
-        if k.size:
-            r, c, v, const = self._state_rows(model, N, state_coef, k)
-            inside = np.flatnonzero(k < N)
-            rows.add(np.r_[r, inside, np.arange(k.size)], np.r_[c, k[inside],
-                                                                np.full(k.size, isg)],
-                     np.r_[v, input_coef[inside], np.ones(k.size)], const, bound, np.inf)
+        *terms, cut_keys = lp.cut_terms(tf, N, keys=True)
+        if cut_keys:
+            rows.add(*self.cut_rows(model, N, *terms))
             row_keys += [("cut",) + key for key in cut_keys]
         # slew rate |w_{j+1} - w_j| <= slew / max|u| (ranged rows, two entries each)
         if lp.slew_rate is not None:
@@ -299,6 +302,15 @@ class CondensedLP:
             rows.add(*self.sample_rows(keys, model, N))
             row_keys += [("sample",) + tuple(key) for key in keys]
         return rows.finish(), row_keys, used, model
+
+    def cut_rows(self, model, N, k, state_coef, input_coef, bound):
+        """COO rows, constants and bounds of cut terms (:meth:`RestToRestLP.cut_terms`):
+        ``state_coef . z_k + input_coef w_k + sigma >= bound``."""
+        isg = self.layout(N)[3]
+        r, c, v, const = self._state_rows(model, N, state_coef, k)
+        inside = np.flatnonzero(k < N)
+        return (np.r_[r, inside, np.arange(k.size)], np.r_[c, k[inside], np.full(k.size, isg)],
+                np.r_[v, input_coef[inside], np.ones(k.size)], const, bound, np.inf)
 
     def sample_rows(self, keys, model, N):
         """COO rows, constants and bounds of the sample rows ``keys``."""
@@ -379,6 +391,26 @@ class CondensedLP:
             seed.update((kind, j) for j in range(max(first, 1), min(last, N - 1) + 1))
         return seed
 
+    def _bound_cuts(self, x, z, tf, N, tol, exact):
+        """State-bound points between the samples that the relaxation ``x`` (columns;
+        ``z`` its scaled states) passes (:func:`ctrlfric.intersample.bound_cuts`),
+        where :attr:`RestToRestLP.inline_bound_cuts` asks for them.
+
+        Only on that grid and near the minimum time (an exact LP, or a reach value
+        within the band of 1): the cut points' active set shifts with ``t_f``, and
+        every shift costs the simplex a pivot per interval.  None while the
+        elastic slack is in use (the reach LP trades the rows against its penalty
+        there, and would be cut again and again).
+        """
+        lp = self.lp
+        spec = lp.inline_bound_cuts
+        _, _, ia, isg, _ = self.layout(N)
+        if not lp.state_bounds or spec is None or spec[0] != N or x[isg] > tol:
+            return []
+        if not exact and abs(x[ia] - 1.0) > spec[1]:
+            return []
+        return bound_cuts(lp, z * lp.state_scale[:, None], x[:N] * lp.input_scale, N, tf / N)
+
     def violated(self, z, N, tol):
         """Sample rows ``(kind, k)`` not in play that the scaled states ``z`` violate
         by more than ``tol``."""
@@ -446,20 +478,30 @@ class CondensedLP:
             x = np.asarray(h.getSolution().col_value)
             z = model.states(x[:N])
             new = self.violated(z, N, tol)
-            if not new:
+            cuts = self._bound_cuts(x, z, tf, N, tol, exact)
+            if not (new or cuts):
                 break
             if len(play) + len(new) > limit:
                 self.banded.add(N)
                 return None
-            play.update(new)
-            keys = keys + new
-            r, cc, v, cn, lo, hi = self.sample_rows(new, model, N)
-            block = sp.csr_matrix((v, (r, cc)), shape=(len(new), ncol))
-            h.addRows(len(new), lo - cn, hi - cn, block.nnz, block.indptr[:-1], block.indices,
-                      block.data)
-            row_keys += [("sample",) + key for key in new]
-            A = sp.vstack([A, block], format="csr")
-            const, lower, upper = np.r_[const, cn], np.r_[lower, lo], np.r_[upper, hi]
+            added = []
+            if new:
+                play.update(new)
+                added.append((self.sample_rows(new, model, N), [("sample",) + k for k in new]))
+            if cuts:  # cuts only remove inputs: the LP's earlier answers stay bounds
+                lp.add_cuts(N, tf / N, bounds=cuts)
+                lp.inline_cut_rounds += 1
+                *terms, names = lp.bound_cut_terms(tf, N, cuts)
+                added.append((self.cut_rows(model, N, *terms), [("cut",) + k for k in names]))
+            for (r, cc, v, cn, lo, hi), new_keys in added:
+                m = len(new_keys)
+                lo, hi = (np.broadcast_to(np.asarray(b, float), (m,)) for b in (lo, hi))
+                block = sp.csr_matrix((v, (r, cc)), shape=(m, ncol))
+                h.addRows(m, lo - cn, hi - cn, block.nnz, block.indptr[:-1], block.indices,
+                          block.data)
+                row_keys += new_keys
+                A = sp.vstack([A, block], format="csr")
+                const, lower, upper = np.r_[const, cn], np.r_[lower, lo], np.r_[upper, hi]
         else:
             self.banded.add(N)
             return None
@@ -477,13 +519,13 @@ class CondensedLP:
         if derivative and not exact:
             y = np.asarray(h.getSolution().row_dual)
             step = DERIVATIVE_STEP * tf
-            dphi = float(y @ self._drift(tf, step, N, x, model, keys, used)) / step
+            dphi = float(y @ self._drift(tf, step, N, x, model, row_keys)) / step
         return "optimal", x[:N], x[ia], x[isg], z, iterations, dphi
 
-    def _drift(self, tf, step, N, x, model, keys, used):
-        """Change of every row's activity (in the order of :meth:`rows`) when ``t_f``
-        moves by ``step`` with the columns ``x`` fixed: each row's state written from
-        its knot, as the row does, with the model at both times."""
+    def _drift(self, tf, step, N, x, model, row_keys):
+        """Change of every row's activity (rows in the order of ``row_keys``) when
+        ``t_f`` moves by ``step`` with the columns ``x`` fixed: each row's state written
+        from its knot, as the row does, with the model at both times."""
         lp = self.lp
         K, nb, ia, isg, ncol = self.layout(N)
         n = self.n
@@ -492,28 +534,35 @@ class CondensedLP:
         starts = np.vstack([model.z0, x[N:ia].reshape(nb - 1, n)])
         Z0, Z1 = model.block_states(w, starts), moved.block_states(w, starts)
 
-        def at(Z, k):  # states at samples k from their blocks' knots
+        def change(k, coef):  # of coef . z_k, the states at samples k from their knots
             b = self.block_of(N, k)
-            return Z[b, k - b * K]
+            return np.einsum("ij,ij->i", coef, Z1[b, k - b * K] - Z0[b, k - b * K])
 
-        q = lp.fixed_final[used]
-        final = (at(Z1, np.array([N])) - at(Z0, np.array([N])))[0, q]
-        parts = [final, final]
-        k, s0, g0, _ = lp.cut_terms(tf, N)
-        if k.size:
+        where = {}  # positions of each kind of row
+        for i, key in enumerate(row_keys):
+            where.setdefault(key[0], []).append(i)
+        out = np.zeros(len(row_keys))
+        for sign in ("final+", "final-"):  # z_N's fixed states: alpha and sigma are fixed
+            if sign in where:
+                q = lp.fixed_final[[row_keys[i][1] for i in where[sign]]]
+                out[where[sign]] = change(np.full(q.size, N), np.eye(n)[q])
+        if "cut" in where:  # every cut the LP has now, by key, at both times
+            k, s0, g0, _, names = lp.cut_terms(tf, N, keys=True)
             _, s1, g1, _ = lp.cut_terms(tf + step, N)
-            wk = np.where(k < N, w[np.minimum(k, N - 1)], 0.0)
-            parts.append(np.einsum("ij,ij->i", s1, at(Z1, k)) + g1 * wk
-                         - np.einsum("ij,ij->i", s0, at(Z0, k)) - g0 * wk)
-        if lp.slew_rate is not None:
-            parts.append(np.zeros(N - 1))
-        if nb > 1:  # continuity: the next knot as reached over the block
-            b = np.arange(nb - 1)
-            parts.append((Z1[b, K] - Z0[b, K]).ravel())
-        if keys:
-            samples, coef, _, _ = self._sample_table(keys)
-            parts.append(np.einsum("ij,ij->i", coef, at(Z1, samples) - at(Z0, samples)))
-        return np.concatenate(parts)
+            index = {("cut",) + name: j for j, name in enumerate(names)}
+            j = np.array([index[row_keys[i]] for i in where["cut"]])
+            k, wk = k[j], np.where(k[j] < N, w[np.minimum(k[j], N - 1)], 0.0)
+            b = self.block_of(N, k)
+            z0, z1 = Z0[b, k - b * K], Z1[b, k - b * K]
+            out[where["cut"]] = (np.einsum("ij,ij->i", s1[j], z1) + g1[j] * wk
+                                 - np.einsum("ij,ij->i", s0[j], z0) - g0[j] * wk)
+        if "knot" in where:  # continuity: the next knot as reached over its block
+            b, state = np.array([row_keys[i][1:] for i in where["knot"]]).T
+            out[where["knot"]] = Z1[b, K, state] - Z0[b, K, state]
+        if "sample" in where:
+            samples, coef, _, _ = self._sample_table([row_keys[i][1:] for i in where["sample"]])
+            out[where["sample"]] = change(samples, coef)
+        return out  # slew rows: inputs only, no change
 
     def _keep_basis(self, basis, N, row_keys):
         import highspy
@@ -556,6 +605,9 @@ def _load(A, const, lower, upper, c, lb, ub, tol, time_limit):
     h.setOptionValue("presolve", "off")
     h.setOptionValue("threads", 1)  # sweeps run designs in parallel processes
     h.setOptionValue("simplex_scale_strategy", 0)
+    # Devex pricing: on the constrained designs of bench_constraints it takes 10-25 % less
+    # simplex time than HiGHS's default choice (steepest edge), the same on the paper's
+    h.setOptionValue("simplex_dual_edge_weight_strategy", 1)
     h.setOptionValue("primal_feasibility_tolerance", tol)
     h.setOptionValue("dual_feasibility_tolerance", tol)
     if time_limit is not None:

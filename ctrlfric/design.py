@@ -288,9 +288,13 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     restarts become LP rows at once and the reach LP is solved again at the
     same ``t_f``, so the search certifies its bracket on the LP with the
     cuts (upper points found before a cut are found again; lower ones stay
-    valid, since cuts only remove inputs).  The certified solution is
-    checked once more; cuts found there start another search from the last
-    lower bound.  Up to 8 rounds each (``cut_rounds`` counts both).
+    valid, since cuts only remove inputs).  With ``solver='auto'`` the
+    state-bound points enter within the simplex solve itself, next to the
+    generated sample rows, once the reach value is within ``1e-3`` of 1
+    (and in every exact LP): the basis stays warm and no LP is rebuilt.
+    The certified solution is checked once more; cuts found there start
+    another search from the last lower bound.  Up to 8 rounds each
+    (``cut_rounds`` counts all of them).
 
     Examples
     --------
@@ -523,6 +527,7 @@ def _search(lp, manoeuvre, settings, started, callables=()):
     rtol = settings.tf_rtol
 
     early_rounds = []
+    lp.inline_bound_cuts = (N, EARLY_CUT_BAND)
 
     def cut_early(solution, n):
         """Cuts of a reach solution on the design's grid enter the LP during the search."""
@@ -566,7 +571,7 @@ def _search(lp, manoeuvre, settings, started, callables=()):
     try:
         search, solves, rounds = _with_cuts(lp, N, stuck_tolerance, lp_first, lp_again,
                                             budget)
-        rounds += len(early_rounds)
+        rounds += len(early_rounds) + lp.inline_cut_rounds
         if callables:
             found = search
             search, more, extra = _with_cuts(lp, N, stuck_tolerance,

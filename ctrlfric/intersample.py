@@ -19,7 +19,9 @@ grid fine enough to resolve the plant's fastest mode and returns the rows that
 it violates; the design adds them and searches the minimum time again (cuts
 only remove inputs, so the previous infeasible ``t_f`` stays a lower bound).
 On the paper's cases no cut is needed and the check costs about a
-millisecond.
+millisecond.  State bounds (:class:`ctrlfric.StateBound`) are checked the same
+way (:func:`find_bound_cuts`, on four times the grid); the condensed LP adds
+their violated points within its solve (:func:`bound_cuts`).
 """
 
 from dataclasses import dataclass, field
@@ -29,7 +31,8 @@ from scipy.linalg import expm
 
 from .equivalent import stuck_intervals
 
-__all__ = ["IntersampleGrid", "CutSet", "find_cuts", "find_bound_cuts", "fastest_period",
+__all__ = ["IntersampleGrid", "CutSet", "find_cuts", "find_bound_cuts", "bound_cuts",
+           "fastest_period",
            "expm_batch"]
 
 #: sub-sample points per period of the fastest mode
@@ -175,15 +178,16 @@ class IntersampleGrid:
         E = expm_batch(self._aug, dt * np.asarray(fractions, float))
         return E[:, :n, :n].transpose(0, 2, 1) @ self.row, E[:, :n, n] @ self.row
 
-    def minima(self, states, inputs, bias, dt, points):
+    def minima(self, states, inputs, bias, dt, points, sign=1.0):
         """Smallest output of every interval and where it is (fraction of ``dt``).
 
         The grid minimum (samples included) is refined by the vertex of the
         parabola through it and its neighbours, evaluated exactly where it
-        lies lower: a narrow dip between grid points is found too.
+        lies lower: a narrow dip between grid points is found too.  With
+        ``sign=-1`` the minima of ``-y``: the output's maxima, negated.
         """
-        inner = self.velocities(states, inputs, bias, dt, points)
-        v = self.row @ states
+        inner = sign * self.velocities(states, inputs, bias, dt, points)
+        v = sign * (self.row @ states)
         V = np.vstack([v[:-1], inner, v[1:]])  # fractions j / points, j = 0..points
         N = V.shape[1]
         j = np.argmin(V, axis=0)
@@ -199,8 +203,8 @@ class IntersampleGrid:
         dips = np.flatnonzero(inside & (guess < best))
         if dips.size:
             c, g = self.rows_at(dt, frac[dips])
-            exact = (np.einsum("kn,nk->k", c, states[:, dips])
-                     + g * (np.asarray(inputs, float)[dips] - bias))
+            exact = sign * (np.einsum("kn,nk->k", c, states[:, dips])
+                            + g * (np.asarray(inputs, float)[dips] - bias))
             best[dips] = np.minimum(best[dips], exact)
         return best, np.where(inside, frac, j / points)
 
@@ -307,6 +311,9 @@ def find_cuts(lp, solution, stuck_tolerance):
     return velocity, breakaway
 
 
+#: state bounds are checked between samples on this many times the velocity's points
+#: (the cuts and the verification alike)
+BOUND_GRID_REFINEMENT = 4
 #: a state bound is cut where the solution passes it by more than this fraction of the
 #: bound's row scale (the exact LP holds its rows to 1e-7 of it, the check to 1e-6)
 BOUND_SLACK = 1e-8
@@ -325,8 +332,9 @@ def find_bound_cuts(lp, solution):
     -------
     list of (int, int, float)
         ``(b, k, f)``: bound ``b`` passed inside interval ``k`` by more than
-        ``1e-8`` of its row scale; the cut keeps it at ``t_k + f dt``, at the
-        worst grid point and at the fractions ``SPREAD``.
+        ``1e-8`` of its row scale on ``BOUND_GRID_REFINEMENT`` times the
+        velocity's sub-sample grid (the verification's); the cut keeps it at
+        ``t_k + f dt``, at the worst grid point and at the fractions ``SPREAD``.
 
     Examples
     --------
@@ -345,23 +353,37 @@ def find_bound_cuts(lp, solution):
     if not lp.state_bounds:
         return []
     N = solution.num_samples
-    dt = solution.tf / N
-    points = lp.cut_set(N, dt).points
-    x, u = solution.states, solution.inputs
+    return bound_cuts(lp, solution.states, solution.inputs, N, solution.tf / N)
+
+
+def bound_cuts(lp, states, inputs, N, dt):
+    """:func:`find_bound_cuts` of sampled ``states`` (``nstates`` by ``N + 1``,
+    physical units of the LP's mirrored problem) and ``inputs`` (``N``) at step ``dt``.
+
+    The condensed LP calls it on each relaxation, so that the points enter as rows
+    of the same solve (:mod:`ctrlfric.condensed`).
+    """
+    if not lp.state_bounds:
+        return []
+    # the verification's grid: where the bound is active at a sample, the output bulges
+    # just after it (its curvature jumps with the input), 1e-6 of the scale between the
+    # first two points of the velocity's grid on the paper plant at N = 200
+    points = BOUND_GRID_REFINEMENT * lp.cut_set(N, dt).points
+    x, u = states, inputs
     bias = lp.coulomb or 0.0
     done = lp.cuts[N].bounds
     out = []
-    for b, (grid, (c, lo, hi)) in enumerate(zip(lp.bound_grids, lp.state_bounds, strict=True)):
-        y = c @ x
-        V = np.vstack([y[:-1], grid.velocities(x, u, bias, dt, points), y[1:]])
+    for b, (grid, (_, lo, hi)) in enumerate(zip(lp.bound_grids, lp.state_bounds, strict=True)):
         slack = BOUND_SLACK * lp.bound_scale(b)
-        for side, worst in ((lo, np.argmin(V, axis=0)), (hi, np.argmax(V, axis=0))):
+        for side, sign in ((lo, 1.0), (hi, -1.0)):
             if not np.isfinite(side):
                 continue
-            value = V[worst, np.arange(N)]
-            passed = value < side - slack if side == lo else value > side + slack
-            for k in np.flatnonzero(passed & (worst > 0) & (worst < points)):
-                for f in (worst[k] / points, *SPREAD):
+            # the extreme of every interval, refined between the grid points (a fast mode
+            # of large amplitude peaks up to 1e-3 of it above its grid values)
+            least, where = grid.minima(x, u, bias, dt, points, sign=sign)
+            passed = least < sign * side - slack
+            for k in np.flatnonzero(passed & (where > 0) & (where < 1)):
+                for f in (where[k], *SPREAD):
                     cut = (b, int(k), round(float(f), 9))
                     if cut not in done:
                         out.append(cut)

@@ -233,6 +233,12 @@ class RestToRestLP:
         self.single_state_bounds = {b for b, (c, _, _) in enumerate(self.state_bounds)
                                     if np.count_nonzero(c) == 1}
         self.cuts = {}
+        #: ``(N, band)``: on grid ``N`` the condensed LP adds the state-bound points
+        #: between samples that a relaxation passes as rows of the same solve (exact
+        #: LPs, and reach LPs with a value within ``band`` of 1); None: never
+        self.inline_bound_cuts = None
+        #: rounds of such cuts added so far
+        self.inline_cut_rounds = 0
         #: final conditions that may be dropped as implied: condensed states, no box
         self.implied_candidates = (~np.isin(self.fixed_final, self.tracked)
                                    & (self.final_box == 0))
@@ -324,7 +330,6 @@ class RestToRestLP:
         plant, D, s = self.plant, self.state_scale, self.input_scale
         vel = plant.velocity_index
         terms, names = [], []
-        fc = self.coulomb or 0.0
         Dv, floor = D[vel], self.velocity_floor
         velocity = sorted(cuts.velocity)  # v >= eps
         if velocity:
@@ -336,7 +341,20 @@ class RestToRestLP:
             terms.append((k, plant.A[vel] * D / (plant.input_gain * s), 1.0,
                           self.breakaway_force / s))
             names.append(("breakaway", k))
-        bounds = sorted(cuts.bounds)  # lower <= c . x(t_k + tau) <= upper
+        self._bound_terms(tf, N, sorted(cuts.bounds), terms, names)
+        return self._stack_terms(terms) + (names,)
+
+    def bound_cut_terms(self, tf, N, bounds):
+        """:meth:`cut_terms` of the state-bound cuts ``bounds`` alone, ``(b, k, f)`` in
+        that order, with their keys (the condensed LP adds them during a solve)."""
+        terms, names = [], []
+        self._bound_terms(tf, N, bounds, terms, names)
+        return self._stack_terms(terms) + (names,)
+
+    def _bound_terms(self, tf, N, bounds, terms, names):
+        """Append the rows of the bound cuts ``bounds`` to ``terms`` and their keys to
+        ``names``: ``lower <= c . x(t_k + f dt) <= upper``, one row per finite side."""
+        D, s, fc = self.state_scale, self.input_scale, self.coulomb or 0.0
         rows = {}  # each bound's rows at its cut points, one batch of exponentials
         for b in {cut[0] for cut in bounds}:
             fractions = [f for bb, _, f in bounds if bb == b]
@@ -351,14 +369,15 @@ class RestToRestLP:
             if np.isfinite(hi):
                 terms.append((k, -c * D / r, -g * s / r, -(hi + g * fc) / r))
                 names.append(("bound", b, k, fraction, 1))
-        n = plant.nstates
-        if terms:
-            k, state_coef, input_coef, bound = zip(*terms, strict=True)
-            out = (np.asarray(k, int), np.asarray(state_coef, float).reshape(-1, n),
-                   np.asarray(input_coef, float), np.asarray(bound, float))
-        else:
-            out = np.zeros(0, int), np.zeros((0, n)), np.zeros(0), np.zeros(0)
-        return out + (names,)
+
+    def _stack_terms(self, terms):
+        """``(k, state_coef, input_coef, bound)`` arrays of a list of row terms."""
+        n = self.plant.nstates
+        if not terms:
+            return np.zeros(0, int), np.zeros((0, n)), np.zeros(0), np.zeros(0)
+        k, state_coef, input_coef, bound = zip(*terms, strict=True)
+        return (np.asarray(k, int), np.asarray(state_coef, float).reshape(-1, n),
+                np.asarray(input_coef, float), np.asarray(bound, float))
 
     def _cut_rows(self, tf, N, nvar):
         """Elastic inequality rows ``A x <= b`` beyond the paper's (scaled), or None.

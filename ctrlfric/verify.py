@@ -25,7 +25,7 @@ from scipy.linalg import expm
 
 from .config import get
 from .constraints import split_constraints
-from .intersample import fastest_period, points_per_interval
+from .intersample import BOUND_GRID_REFINEMENT, fastest_period, points_per_interval
 from .manoeuvre import backward_travel
 from .simulate import FrictionResponseData, simulate_friction
 
@@ -292,17 +292,52 @@ def _constraint_checks(manoeuvre, time, inputs, applied, states, bounds, slews, 
         return checks
     tf = float(time[-1] - time[0])
     dts = np.diff(np.asarray(time, float))
-    points = 4 * points_per_interval(float(dts.max()), fastest_period(plant.A))
+    points = BOUND_GRID_REFINEMENT * points_per_interval(float(dts.max()),
+                                                         fastest_period(plant.A))
     scale = m.state_scale(tf)
     for bound in bounds:
         c = bound.vector(m.sys.state_labels)
-        y = np.r_[c @ states, intersample_velocity(
-            plant, time, inputs, states, bias=m.direction * m.coulomb, points=points,
-            row=c).ravel()]
-        excess = float(max(0.0, np.max(bound.lower - y), np.max(y - bound.upper)))
-        checks.append((bound.name, excess / float(np.max(np.abs(c * scale))),
-                       limits["constraint_rtol"]))
+        size = float(np.max(np.abs(c * scale)))
+        excess = _bound_excess(plant, time, inputs, states, m.direction * m.coulomb, points, c,
+                               bound.lower, bound.upper, limits["constraint_rtol"] * size)
+        checks.append((bound.name, excess / size, limits["constraint_rtol"]))
     return checks
+
+
+def _bound_excess(plant, time, inputs, states, bias, points, c, lower, upper, near):
+    """Largest excess of ``c . x(t)`` over ``[lower, upper]`` in continuous time.
+
+    On ``points`` per interval, and where the parabola through an interval's
+    largest grid excess and its neighbours peaks higher (within ``near`` of
+    the bound or beyond), at that vertex too, by the exact ZOH response there:
+    a fast mode of large amplitude peaks up to 1e-3 of it above its grid values.
+    """
+    inner = intersample_velocity(plant, time, inputs, states, bias=bias, points=points, row=c)
+    y = c @ states
+    V = np.vstack([y[:-1], inner, y[1:]])  # fractions j / points, j = 0..points
+    dts = np.diff(np.asarray(time, float))
+    drive = np.asarray(inputs, float) - bias
+    nx = plant.nstates
+    aug = np.zeros((nx + 1, nx + 1))
+    aug[:nx, :nx], aug[:nx, nx] = plant.A, plant.B
+    worst = 0.0
+    cols = np.arange(V.shape[1])
+    for side, sign in ((lower, -1.0), (upper, 1.0)):
+        if not np.isfinite(side):
+            continue
+        E = sign * (V - side)  # > 0: the bound is passed
+        j = np.argmax(E, axis=0)
+        worst = max(worst, float(E[j, cols].max()))
+        inside = (j > 0) & (j < points)
+        a, b, d = (E[np.clip(j + s, 0, points), cols] for s in (-1, 0, 1))
+        curve = a - 2 * b + d
+        peak = b - 0.125 * (d - a) ** 2 / np.where(curve < 0, curve, -1.0)
+        for k in np.flatnonzero(inside & (curve < 0) & (peak > b) & (peak > -near)):
+            f = (j[k] + 0.5 * (a[k] - d[k]) / curve[k]) / points
+            step = expm(aug * (f * dts[k]))
+            value = c @ (step[:nx, :nx] @ states[:, k] + step[:nx, nx] * drive[k])
+            worst = max(worst, float(sign * (value - side)))
+    return worst
 
 
 def _callable_checks(manoeuvre, time, inputs, states, callables, limits):

@@ -13,7 +13,7 @@ import ctrlfric as cf
 import ctrlfric.condensed as condensed
 from ctrlfric.augmentation import augmentation_for
 from ctrlfric.exceptions import InfeasibleError
-from ctrlfric.intersample import expm_batch, fastest_period
+from ctrlfric.intersample import expm_batch, fastest_period, find_bound_cuts
 from ctrlfric.lp import RestToRestLP
 from ctrlfric.manoeuvre import Manoeuvre
 from ctrlfric.responses import impulse_responses
@@ -222,3 +222,69 @@ def test_random_chains_condensed_equals_banded(case, factor):
     fixed = auto.fixed_final
     miss = np.abs((x - auto.xf)[fixed] / auto.state_scale[fixed])
     assert miss[kept].max() <= 1e-12 * growth and miss.max() <= 1e-7
+
+
+def _limited_paper_lp(factor, inline):
+    """The paper plant's 0.1 m bipolar LP with its deflection and the second body's speed
+    limited to ``factor`` times the unconstrained design's peaks (bench_constraints), and
+    that design's t_f."""
+    ex = cf.paper.two_mass_example()
+    free = cf.design_rest_to_rest(ex.sys, cf.rigid_translation(ex.sys, 0.1), umax=ex.umax,
+                                  friction=ex.friction, num_samples=200)
+    stretch = factor * np.abs(free.states[1] - free.states[0]).max()
+    speed = factor * np.abs(free.states[3]).max()
+    bounds = [([-1, 1, 0, 0], -stretch, stretch), ([0, 0, 0, 1], -speed, speed)]
+    lp = _paper_lp(0.1, False, "auto", state_bounds=bounds)
+    lp.inline_bound_cuts = (200, 1.0) if inline else None
+    return lp, bounds, free.tf
+
+
+def _worst_excess(lp, sol, bounds, points=64):
+    """Largest excess over any bound, in units of its scale ``max |c_i D_i|`` (a
+    deflection's: the move length), of the LP's model (ZOH input less the Coulomb bias)
+    propagated here on ``points`` steps per sample interval."""
+    A, B = lp.plant.A, lp.plant.B
+    n = A.shape[0]
+    aug = np.zeros((n + 1, n + 1))
+    aug[:n, :n], aug[:n, n] = A, B
+    E = expm(aug * sol.tf / sol.num_samples / points)
+    x, worst = lp.x0.copy(), -np.inf
+    for u in sol.inputs:
+        for _ in range(points):
+            x = E[:n, :n] @ x + E[:n, n] * (u - lp.coulomb)
+            for c, _, hi in bounds:
+                scale = np.max(np.abs(np.asarray(c) * lp.state_scale))
+                worst = max(worst, (abs(np.dot(c, x)) - hi) / scale)
+    return worst
+
+
+def test_state_bounds_hold_between_samples_by_cuts_of_the_same_solve():
+    # binding limits: at the samples alone the ZOH input passes them between the samples;
+    # the condensed LP adds those points as rows within the solve (the grid's cut set)
+    lp, bounds, tf = _limited_paper_lp(0.5, inline=True)
+    free, _, _ = _limited_paper_lp(0.5, inline=False)
+    tf = 1.4 * tf  # above the limited minimum time (1.35 t_f at this factor)
+    samples_only = free.solve(tf, 200, exact=True)
+    assert _worst_excess(free, samples_only, bounds) > 1e-6  # the check can fail
+    rounds = lp.inline_cut_rounds
+    sol = lp.solve(tf, 200, exact=True)
+    assert sol.backend == "highs-condensed" and lp.inline_cut_rounds > rounds
+    assert len(lp.cuts[200].bounds) > 0
+    # the stated accuracy, 1e-6 of the scale, on a grid 16 times the cuts' own
+    assert _worst_excess(lp, sol, bounds, points=256) <= 1e-6
+    assert find_bound_cuts(lp, sol) == []  # nothing left for the design's check
+    x = _final_state(lp, sol.inputs, tf, 200)
+    assert np.abs((x - lp.xf) / lp.state_scale).max() <= 1e-12
+
+
+def test_slope_of_a_solve_that_added_cuts_matches_a_central_difference():
+    # rows appended during the solve are differenced in their order in HiGHS
+    lp, bounds, tf = _limited_paper_lp(0.5, inline=True)
+    tf = 1.36 * tf
+    rounds = lp.inline_cut_rounds
+    sol = lp.solve(tf, 200, derivative=True)
+    assert lp.inline_cut_rounds > rounds and sol.backend == "highs-condensed"
+    lp.inline_bound_cuts = None  # the same rows from here on
+    h = 1e-6 * tf
+    lo, hi = lp.solve(tf - h, 200), lp.solve(tf + h, 200)
+    assert sol.dphi_dtf == pytest.approx((hi.phi - lo.phi) / (2 * h), rel=1e-4)

@@ -3,7 +3,10 @@
 import cvxpy as cp
 import numpy as np
 import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 from oracles import Case, chain_matrices, propagate, reference_feasible
+from test_property import cases
 
 import ctrlfric as cf
 
@@ -207,3 +210,38 @@ def test_cuts_during_the_search_give_the_minimum_of_cuts_after_it(free, monkeypa
     # each minimum lies in the other's bracket (to the bracket width, 1e-7 t_f)
     assert early.tf_lower <= late.tf * (1 + 2e-7) and late.tf_lower <= early.tf * (1 + 2e-7)
     assert early.lp_solves <= late.lp_solves
+
+
+@pytest.mark.filterwarnings("ignore::ctrlfric.exceptions.VerificationWarning")
+@pytest.mark.filterwarnings("ignore::ctrlfric.exceptions.SamplingWarning")
+@settings(settings.get_profile("ci"), max_examples=12)
+@given(cases(max_masses=3, samples=(40, 100)), st.floats(0.5, 0.95))
+def test_random_chains_keep_a_binding_deflection_limit_between_the_samples(case, factor):
+    # a deflection limit below the free design's peak, on random chains: every success
+    # holds it at and between the samples (the test's own propagation, 64 points per
+    # interval) to the stated 1e-6 L, and is no faster than the free design
+    assume(len(case.masses) >= 2 and case.desensitize is None)
+    sys = case.sys()
+    kw = dict(umax=case.umax, friction=case.friction, positive=case.positive,
+              num_samples=case.num_samples)
+    target = cf.rigid_translation(sys, case.distance)
+    try:
+        free = cf.design_rest_to_rest(sys, target, **kw)
+    except (cf.InfeasibleError, cf.SolverError):
+        return  # (refusals are the subject of test_property)
+    assume(free.success)
+    a = case.actuated
+    b = a + 1 if a + 1 < len(case.masses) else a - 1
+    stretch = np.zeros(sys.nstates)
+    stretch[[a, b]] = [-1.0, 1.0]
+    limit = factor * np.abs(_dense_output(free, stretch)).max()
+    assume(limit > 1e-3 * abs(case.distance))
+    try:
+        res = cf.design_rest_to_rest(sys, target, constraints=[
+            cf.deflection_limit(min(a, b), max(a, b), limit)], **kw)
+    except (cf.InfeasibleError, cf.SolverError):
+        return
+    if not res.success:
+        return  # reported as failed: not a false claim
+    assert res.tf >= free.tf * (1 - 1e-7)
+    assert np.abs(_dense_output(res, stretch)).max() <= limit + 1e-6 * abs(case.distance)
