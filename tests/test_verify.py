@@ -4,9 +4,11 @@ import warnings
 
 import numpy as np
 import pytest
+from scipy.linalg import expm
 
 import ctrlfric as cf
 from ctrlfric.cli import main
+from ctrlfric.intersample import BOUND_GRID_REFINEMENT, fastest_period, points_per_interval
 from ctrlfric.plant import frictional_plant
 from ctrlfric.verify import backward_travel, intersample_velocity, propagate_zoh, verify_input
 
@@ -94,3 +96,52 @@ def test_velocity_between_samples_check_fails_where_the_body_would_reverse(paper
                         stuck=None)
     assert slid.min_intersample_velocity < -1e-8
     assert any("negative velocity between samples" in f for f in slid.failures)
+
+
+def test_a_state_bound_passed_between_the_grid_points_fails():
+    # a stiff flexure sampled at about its period: the deflection peaks between the points
+    # of the check's grid, above them by 3e-7 L here; with a limit between the grid values
+    # and the true peak (this test's own fine propagation) the check measures the true
+    # excess, and fails once its threshold is below it
+    sys = cf.mass_spring_chain([0.1, 10.0], 10**4.5)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", cf.SamplingWarning)
+        res = cf.design_rest_to_rest(sys, cf.rigid_translation(sys, 0.1), umax=11.0,
+                                     num_samples=49)
+    A, B = np.asarray(sys.A), np.asarray(sys.B).ravel()
+    aug = np.zeros((5, 5))
+    aug[:4, :4], aug[:4, 4] = A, B
+
+    def deflection(x0, u, tau):  # x2 - x1 at tau into an interval, by this test's expm
+        E = expm(aug * tau)
+        x = E[:4, :4] @ x0 + E[:4, 4] * u
+        return abs(x[1] - x[0])
+
+    def peak(points, refine=False):  # largest |x2 - x1| on `points` steps per interval
+        E = expm(aug * res.dt / points)
+        x, top, where = np.zeros(4), 0.0, None
+        for u in res.inputs:
+            start = x.copy()
+            for j in range(points):
+                x = E[:4, :4] @ x + E[:4, 4] * u
+                if abs(x[1] - x[0]) > top:
+                    top, where = abs(x[1] - x[0]), (start, u, (j + 1) * res.dt / points)
+        if refine:  # golden section around the best grid point
+            start, u, tau = where
+            lo, hi = tau - res.dt / points, tau + res.dt / points
+            for _ in range(80):
+                m1, m2 = lo + 0.382 * (hi - lo), hi - 0.382 * (hi - lo)
+                lo, hi = (m1, hi) if deflection(start, u, m1) < deflection(start, u, m2) \
+                    else (lo, m2)
+            top = max(top, deflection(start, u, 0.5 * (lo + hi)))
+        return top
+
+    grid = BOUND_GRID_REFINEMENT * points_per_interval(res.dt, fastest_period(A))
+    on_grid, true = peak(grid), peak(400, refine=True)
+    assert true - on_grid > 2e-7 * 0.1  # the grid alone would see no excess below
+    limit = cf.deflection_limit(0, 1, 0.5 * (on_grid + true))
+    with cf.config.use(**{"verify.constraint_rtol": 1e-8}):
+        v = verify_input(res.manoeuvre, res.time, res.inputs, res.inputs,
+                         stuck=np.zeros(res.num_samples, bool), constraints=[limit])
+    assert not v.passed and "deflection" in v.failures[0]
+    assert v.constraint_violation == pytest.approx((true - limit.upper) / 0.1, rel=1e-3)
