@@ -370,11 +370,15 @@ class CondensedLP:
 
     # ------------------------------------------------------------------
     def _seed(self, N):
-        """Rows in play on a new grid ``N``: the images of the next coarser grid's.
+        """Rows in play on a new grid ``N``: the images of the next coarser grid's
+        rows that are active in its last basis.
 
         A row at coarse sample ``k`` maps to the nearest fine sample, and a run
         of consecutive coarse rows to the whole fine run between them (a stuck
-        or touching phase keeps its length in time).  A coarser grid handed to
+        or touching phase keeps its length in time).  Rows in play there but
+        inactive (a limit touched at some other t_f) are left to be generated
+        again: on bench_constraints they made the first fine LP up to twice as
+        large.  A coarser grid handed to
         the banded LP hands this one over too (returns None).
         """
         coarser = [n for n in set(self.working) | self.banded if n < N]
@@ -384,6 +388,12 @@ class CondensedLP:
         if Nc in self.banded:
             return None
         rows, ratio = self.working[Nc], N / Nc
+        basis = self._basis.get(Nc)
+        if basis is not None:  # the rows active in its last basis (inactive ones only bloat)
+            import highspy
+
+            basic = highspy.HighsBasisStatus.kBasic
+            rows = {key for key in rows if basis[1].get(("sample",) + key, basic) != basic}
         seed = set()
         for kind, k in rows:
             first = int(round(k * ratio))
@@ -398,17 +408,17 @@ class CondensedLP:
 
         Only on that grid and near the minimum time (an exact LP, or a reach value
         within the band of 1): the cut points' active set shifts with ``t_f``, and
-        every shift costs the simplex a pivot per interval.  None while the
+        every shift costs the simplex a pivot per interval.  Not while the
         elastic slack is in use (the reach LP trades the rows against its penalty
-        there, and would be cut again and again).
+        there, and would be cut again and again).  None where it does not check.
         """
         lp = self.lp
         spec = lp.inline_bound_cuts
         _, _, ia, isg, _ = self.layout(N)
         if not lp.state_bounds or spec is None or spec[0] != N or x[isg] > tol:
-            return []
+            return None
         if not exact and abs(x[ia] - 1.0) > spec[1]:
-            return []
+            return None
         return bound_cuts(lp, z * lp.state_scale[:, None], x[:N] * lp.input_scale, N, tf / N)
 
     def violated(self, z, N, tol):
@@ -428,13 +438,15 @@ class CondensedLP:
 
         Returns
         -------
-        (status, w, alpha, sigma, z, iterations, dphi_dtf) or None
+        (status, w, alpha, sigma, z, iterations, dphi_dtf, bounds_checked) or None
             ``status`` 'optimal'; ``w`` the scaled inputs; ``z`` the scaled
             states at the samples (propagated from ``w``); ``dphi_dtf`` when
-            asked for (reach form).  None when the banded LP is to answer:
-            HiGHS found the LP infeasible or failed, its vertex left the
-            bounds, or too many rows are in play (the grid is then handed
-            over for good).
+            asked for (reach form); ``bounds_checked``: the state bounds were
+            checked between the samples on this solution (before its vertex
+            was solved again, which moves it by rounding) and hold.  None when
+            the banded LP is to answer: HiGHS found the LP infeasible or
+            failed, its vertex left the bounds, or too many rows are in play
+            (the grid is then handed over for good).
         """
         import highspy
 
@@ -479,6 +491,7 @@ class CondensedLP:
             z = model.states(x[:N])
             new = self.violated(z, N, tol)
             cuts = self._bound_cuts(x, z, tf, N, tol, exact)
+            checked, cuts = cuts is not None, cuts or []
             if not (new or cuts):
                 break
             if len(play) + len(new) > limit:
@@ -520,7 +533,7 @@ class CondensedLP:
             y = np.asarray(h.getSolution().row_dual)
             step = DERIVATIVE_STEP * tf
             dphi = float(y @ self._drift(tf, step, N, x, model, row_keys)) / step
-        return "optimal", x[:N], x[ia], x[isg], z, iterations, dphi
+        return "optimal", x[:N], x[ia], x[isg], z, iterations, dphi, checked
 
     def _drift(self, tf, step, N, x, model, row_keys):
         """Change of every row's activity (rows in the order of ``row_keys``) when
@@ -547,15 +560,16 @@ class CondensedLP:
                 q = lp.fixed_final[[row_keys[i][1] for i in where[sign]]]
                 out[where[sign]] = change(np.full(q.size, N), np.eye(n)[q])
         if "cut" in where:  # every cut the LP has now, by key, at both times
-            k, s0, g0, _, names = lp.cut_terms(tf, N, keys=True)
-            _, s1, g1, _ = lp.cut_terms(tf + step, N)
+            k, s0, g0, bound0, names = lp.cut_terms(tf, N, keys=True)
+            _, s1, g1, bound1 = lp.cut_terms(tf + step, N)
             index = {("cut",) + name: j for j, name in enumerate(names)}
             j = np.array([index[row_keys[i]] for i in where["cut"]])
             k, wk = k[j], np.where(k[j] < N, w[np.minimum(k[j], N - 1)], 0.0)
             b = self.block_of(N, k)
             z0, z1 = Z0[b, k - b * K], Z1[b, k - b * K]
             out[where["cut"]] = (np.einsum("ij,ij->i", s1[j], z1) + g1[j] * wk
-                                 - np.einsum("ij,ij->i", s0[j], z0) - g0[j] * wk)
+                                 - np.einsum("ij,ij->i", s0[j], z0) - g0[j] * wk
+                                 - (bound1[j] - bound0[j]))  # (the bias f_c moves it)
         if "knot" in where:  # continuity: the next knot as reached over its block
             b, state = np.array([row_keys[i][1:] for i in where["knot"]]).T
             out[where["knot"]] = Z1[b, K, state] - Z0[b, K, state]

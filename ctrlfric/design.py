@@ -95,6 +95,11 @@ RESOLVE_ABOVE = 5e-7
 TF_MAX_FACTOR = 100.0
 
 
+def _bound_cuts_of(lp, solution):
+    """State-bound cuts of a solution, unless its LP solve checked them already."""
+    return [] if solution.bounds_checked else find_bound_cuts(lp, solution)
+
+
 def _with_cuts(lp, N, stuck_tolerance, first, again, budget):
     """Search (``first()``), then cut and search again (``again(search, budget left)``)
     until no cut is violated.
@@ -108,7 +113,7 @@ def _with_cuts(lp, N, stuck_tolerance, first, again, budget):
     solves, rounds = search.lp_solves, 0
     while rounds < MAX_CUT_ROUNDS:
         velocity, breakaway = find_cuts(lp, search.solution, stuck_tolerance)
-        bounds = find_bound_cuts(lp, search.solution)
+        bounds = _bound_cuts_of(lp, search.solution)
         if not (velocity or breakaway or bounds):
             break
         rounds += 1
@@ -537,7 +542,7 @@ def _search(lp, manoeuvre, settings, started, callables=()):
                 abs(solution.phi - 1.0) > EARLY_CUT_BAND:
             return False
         velocity, breakaway = find_cuts(lp, solution, stuck_tolerance)
-        bounds = find_bound_cuts(lp, solution)
+        bounds = _bound_cuts_of(lp, solution)
         if not (velocity or breakaway or bounds):
             return False
         early_rounds.append(len(velocity) + len(breakaway) + len(bounds))

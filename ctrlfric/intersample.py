@@ -178,17 +178,18 @@ class IntersampleGrid:
         E = expm_batch(self._aug, dt * np.asarray(fractions, float))
         return E[:, :n, :n].transpose(0, 2, 1) @ self.row, E[:, :n, n] @ self.row
 
-    def minima(self, states, inputs, bias, dt, points, sign=1.0):
+    def minima(self, states, inputs, bias, dt, points, sign=1.0, below=np.inf, values=None):
         """Smallest output of every interval and where it is (fraction of ``dt``).
 
         The grid minimum (samples included) is refined by the vertex of the
         parabola through it and its neighbours, evaluated exactly where it
-        lies lower: a narrow dip between grid points is found too.  With
-        ``sign=-1`` the minima of ``-y``: the output's maxima, negated.
+        lies lower (and below ``below``: only dips that could pass a bound
+        need the exact value): a narrow dip between grid points is found too.
+        With ``sign=-1`` the minima of ``-y``: the output's maxima, negated.
+        ``values``: the :meth:`grid_values` of these arguments, if at hand.
         """
-        inner = sign * self.velocities(states, inputs, bias, dt, points)
-        v = sign * (self.row @ states)
-        V = np.vstack([v[:-1], inner, v[1:]])  # fractions j / points, j = 0..points
+        V = sign * (self.grid_values(states, inputs, bias, dt, points) if values is None
+                    else values)
         N = V.shape[1]
         j = np.argmin(V, axis=0)
         lo, hi = np.clip(j - 1, 0, points), np.clip(j + 1, 0, points)
@@ -200,13 +201,19 @@ class IntersampleGrid:
         frac = (j + shift) / points
         best = V[j, cols].copy()
         guess = vb - 0.125 * (vc - va) ** 2 / np.where(inside, d2, 1.0)
-        dips = np.flatnonzero(inside & (guess < best))
+        dips = np.flatnonzero(inside & (guess < best) & (guess < below))
         if dips.size:
             c, g = self.rows_at(dt, frac[dips])
             exact = sign * (np.einsum("kn,nk->k", c, states[:, dips])
                             + g * (np.asarray(inputs, float)[dips] - bias))
             best[dips] = np.minimum(best[dips], exact)
         return best, np.where(inside, frac, j / points)
+
+    def grid_values(self, states, inputs, bias, dt, points):
+        """Output at the fractions ``j / points``, ``j = 0..points`` (samples included) of
+        every interval, shape ``(points + 1, N)``."""
+        v = self.row @ states
+        return np.vstack([v[:-1], self.velocities(states, inputs, bias, dt, points), v[1:]])
 
     def velocities(self, states, inputs, bias, dt, points):
         """Output at the interior points of every interval, shape ``(points - 1, N)``."""
@@ -375,12 +382,14 @@ def bound_cuts(lp, states, inputs, N, dt):
     out = []
     for b, (grid, (_, lo, hi)) in enumerate(zip(lp.bound_grids, lp.state_bounds, strict=True)):
         slack = BOUND_SLACK * lp.bound_scale(b)
+        V = grid.grid_values(x, u, bias, dt, points)
         for side, sign in ((lo, 1.0), (hi, -1.0)):
             if not np.isfinite(side):
                 continue
             # the extreme of every interval, refined between the grid points (a fast mode
             # of large amplitude peaks up to 1e-3 of it above its grid values)
-            least, where = grid.minima(x, u, bias, dt, points, sign=sign)
+            least, where = grid.minima(x, u, bias, dt, points, sign=sign,
+                                       below=sign * side - slack, values=V)
             passed = least < sign * side - slack
             for k in np.flatnonzero(passed & (where > 0) & (where < 1)):
                 for f in (where[k], *SPREAD):

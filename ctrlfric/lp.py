@@ -99,6 +99,11 @@ class SampledSolution:
     iterations : int
     dphi_dtf : float or None
         Derivative of ``phi`` in ``t_f`` (reach form, when asked for).
+    backend : str
+    bounds_checked : bool
+        The state bounds were checked between the samples within the solve
+        (:attr:`RestToRestLP.inline_bound_cuts`) and hold: no
+        :func:`~ctrlfric.intersample.find_bound_cuts` is needed.
     """
 
     tf: float
@@ -112,6 +117,7 @@ class SampledSolution:
     #: the backend that solved it: 'highs-condensed' (:mod:`ctrlfric.condensed`),
     #: 'clarabel' or 'highs' (the banded LP)
     backend: str = ""
+    bounds_checked: bool = False
 
 
 class RestToRestLP:
@@ -658,9 +664,9 @@ class RestToRestLP:
                                     time_limit=time_limit)
         if out is None:
             return None
-        _, w, alpha, sigma, z, iterations, dphi = out
+        _, w, alpha, sigma, z, iterations, dphi, checked = out
         sol = self._sampled(tf, N, exact, w, z, alpha, sigma, "HiGHS: optimal", iterations)
-        sol.backend, sol.dphi_dtf = "highs-condensed", dphi
+        sol.backend, sol.dphi_dtf, sol.bounds_checked = "highs-condensed", dphi, checked
         return sol
 
     def _infeasible(self, tf, N, exact, message):
