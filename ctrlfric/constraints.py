@@ -5,7 +5,7 @@ same scaling) and keep the fast minimum-time search:
 
 * :class:`StateBound`: ``lower <= c . x(t) <= upper`` at every sample and, like
   the frictional velocity, between the samples (violated sub-sample points
-  become cut rows, :func:`ctrlfric.intersample.find_cuts`); helpers
+  become cut rows, :func:`ctrlfric.intersample.find_bound_cuts`); helpers
   :func:`deflection_limit` (``|x_j - x_i| <= limit``) and
   :func:`velocity_limit` (``|v_i| <= vmax``);
 * :class:`SlewRate`: ``|u_{k+1} - u_k| <= max_change`` between consecutive
@@ -20,8 +20,12 @@ constraints hold at the samples only.
 
 In the LP a state bound at sample ``k`` is the row
 ``(c . D) z_k / r`` within ``[lower, upper] / r`` (``D`` the state scale,
-``r = max |c_i D_i|``), elastic with the slack ``sigma`` of the final rows:
-the exact LP enforces it to ``1e-7 r``.
+``r = max |c_i D_i|``), held exactly; between the samples a cut row at
+``t_k + f dt`` is elastic with the slack ``sigma`` of the final rows.  Cuts
+are placed where the output, on four times the velocity's sub-sample grid
+with each interval's extreme refined between the grid points, passes the
+bound by more than ``1e-8 r``; the verification measures the same way and
+accepts ``1e-6 r``.
 """
 
 from dataclasses import dataclass

@@ -3,7 +3,7 @@
 import cvxpy as cp
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 from oracles import Case, chain_matrices, propagate, reference_feasible
 from test_property import cases
@@ -216,6 +216,12 @@ def test_cuts_during_the_search_give_the_minimum_of_cuts_after_it(free, monkeypa
 @pytest.mark.filterwarnings("ignore::ctrlfric.exceptions.SamplingWarning")
 @settings(settings.get_profile("ci"), max_examples=12)
 @given(cases(max_masses=3, samples=(40, 100)), st.floats(0.5, 0.95))
+# found by this test: a flexure sampled at about its period, whose deflection peaks
+# between the points of the check's grid (cuts placed on grid points only left 1.4e-6 L
+# above the limit, and a check on grid points only called that a success)
+@example(Case(masses=[0.1, 10.0], springs=[10**4.5], dampers=[0.0], actuated=0,
+              distance=0.1, umax=11.0, static=0.0, coulomb=0.0, positive=False,
+              desensitize=None, num_samples=49), 0.75)
 def test_random_chains_keep_a_binding_deflection_limit_between_the_samples(case, factor):
     # a deflection limit below the free design's peak, on random chains: every success
     # holds it at and between the samples (the test's own propagation, 64 points per
