@@ -378,8 +378,8 @@ class CondensedLP:
         or touching phase keeps its length in time).  Rows in play there but
         inactive (a limit touched at some other t_f) are left to be generated
         again: on bench_constraints they made the first fine LP up to twice as
-        large.  A coarser grid handed to
-        the banded LP hands this one over too (returns None).
+        large.  A coarser grid handed to the banded LP hands this one over too
+        (returns None).
         """
         coarser = [n for n in set(self.working) | self.banded if n < N]
         if not coarser:
