@@ -178,15 +178,21 @@ class IntersampleGrid:
         E = expm_batch(self._aug, dt * np.asarray(fractions, float))
         return E[:, :n, :n].transpose(0, 2, 1) @ self.row, E[:, :n, n] @ self.row
 
-    def minima(self, states, inputs, bias, dt, points, sign=1.0, below=np.inf, values=None):
+    def minima(self, states, inputs, bias, dt, points, sign=1.0, below=np.inf, values=None,
+               edges=False):
         """Smallest output of every interval and where it is (fraction of ``dt``).
 
         The grid minimum (samples included) is refined by the vertex of the
         parabola through it and its neighbours, evaluated exactly where it
         lies lower (and below ``below``: only dips that could pass a bound
         need the exact value): a narrow dip between grid points is found too.
-        With ``sign=-1`` the minima of ``-y``: the output's maxima, negated.
-        ``values``: the :meth:`grid_values` of these arguments, if at hand.
+        With ``edges``, a minimum at a sample is refined as well where the
+        output leaves it downwards (its exact slope there, from ``A`` and
+        ``B``, and the next grid point give the parabola): an output whose
+        curvature jumps with the input dips just after a sample that holds it
+        on a bound.  With ``sign=-1`` the minima of ``-y``: the output's
+        maxima, negated.  ``values``: the :meth:`grid_values` of these
+        arguments, if at hand.
         """
         V = sign * (self.grid_values(states, inputs, bias, dt, points) if values is None
                     else values)
@@ -201,6 +207,21 @@ class IntersampleGrid:
         frac = (j + shift) / points
         best = V[j, cols].copy()
         guess = vb - 0.125 * (vc - va) ** 2 / np.where(inside, d2, 1.0)
+        if edges:
+            u = np.asarray(inputs, float) - bias
+            cA, cB = self.row @ self.A, self.row @ self.B
+            h = 1.0 / points
+            for at, x, near, out in ((j == 0, states[:, :-1], V[1], 1.0),
+                                     (j == points, states[:, 1:], V[points - 1], -1.0)):
+                # d/df of sign * y at the sample, into the interval (out = 1: forward)
+                slope = out * sign * dt * (cA @ x + cB * u)
+                curve = (near - vb - slope * h) / h ** 2
+                ok = at & (slope < 0) & (curve > 0)
+                step = np.where(ok, -slope / (2 * np.where(ok, curve, 1.0)), 0.0)
+                frac = np.where(ok, np.clip(j / points + out * step, h * 1e-3, 1 - h * 1e-3),
+                                frac)
+                guess = np.where(ok, vb - slope ** 2 / (4 * np.where(ok, curve, 1.0)), guess)
+                inside = inside | ok
         dips = np.flatnonzero(inside & (guess < best) & (guess < below))
         if dips.size:
             c, g = self.rows_at(dt, frac[dips])
@@ -389,7 +410,7 @@ def bound_cuts(lp, states, inputs, N, dt):
             # the extreme of every interval, refined between the grid points (a fast mode
             # of large amplitude peaks up to 1e-3 of it above its grid values)
             least, where = grid.minima(x, u, bias, dt, points, sign=sign,
-                                       below=sign * side - slack, values=V)
+                                       below=sign * side - slack, values=V, edges=True)
             passed = least < sign * side - slack
             for k in np.flatnonzero(passed & (where > 0) & (where < 1)):
                 for f in (where[k], *SPREAD):

@@ -311,6 +311,10 @@ def _bound_excess(plant, time, inputs, states, bias, points, c, lower, upper, ne
     largest grid excess and its neighbours peaks higher (within ``near`` of
     the bound or beyond), at that vertex too, by the exact ZOH response there:
     a fast mode of large amplitude peaks up to 1e-3 of it above its grid values.
+    Where the largest grid excess is at a sample and the output leaves it
+    towards the bound, the parabola is the one of its exact slope there and
+    the next grid point: an output whose curvature jumps with the input
+    peaks just after a sample that holds it on the bound.
     """
     inner = intersample_velocity(plant, time, inputs, states, bias=bias, points=points, row=c)
     y = c @ states
@@ -322,6 +326,15 @@ def _bound_excess(plant, time, inputs, states, bias, points, c, lower, upper, ne
     aug[:nx, :nx], aug[:nx, nx] = plant.A, plant.B
     worst = 0.0
     cols = np.arange(V.shape[1])
+    h = 1.0 / points
+    cA, cB = c @ plant.A, c @ plant.B
+    rate = {0: dts * (cA @ states[:, :-1] + cB * drive),  # dy/df leaving sample k
+            points: dts * (cA @ states[:, 1:] + cB * drive)}  # ... arriving at k + 1
+
+    def at(k, f, sign, side):  # sign * (c . x - side) at t_k + f dt_k, exactly
+        step = expm(aug * (f * dts[k]))
+        return sign * (c @ (step[:nx, :nx] @ states[:, k] + step[:nx, nx] * drive[k]) - side)
+
     for side, sign in ((lower, -1.0), (upper, 1.0)):
         if not np.isfinite(side):
             continue
@@ -333,10 +346,15 @@ def _bound_excess(plant, time, inputs, states, bias, points, c, lower, upper, ne
         curve = a - 2 * b + d
         peak = b - 0.125 * (d - a) ** 2 / np.where(curve < 0, curve, -1.0)
         for k in np.flatnonzero(inside & (curve < 0) & (peak > b) & (peak > -near)):
-            f = (j[k] + 0.5 * (a[k] - d[k]) / curve[k]) / points
-            step = expm(aug * (f * dts[k]))
-            value = c @ (step[:nx, :nx] @ states[:, k] + step[:nx, nx] * drive[k])
-            worst = max(worst, float(sign * (value - side)))
+            worst = max(worst, at(k, (j[k] + 0.5 * (a[k] - d[k]) / curve[k]) / points, sign,
+                                  side))
+        for edge, inward, nxt in ((0, 1.0, E[1]), (points, -1.0, E[points - 1])):
+            slope = inward * sign * rate[edge]  # d(excess)/d(distance into the interval)
+            curve = (nxt - b - slope * h) / h ** 2
+            peak = b - slope ** 2 / (4 * np.where(curve < 0, curve, -1.0))
+            for k in np.flatnonzero((j == edge) & (slope > 0) & (curve < 0) & (peak > -near)):
+                f = edge / points + inward * min(-slope[k] / (2 * curve[k]), 1.0)
+                worst = max(worst, at(k, f, sign, side))
     return worst
 
 

@@ -145,3 +145,26 @@ def test_a_state_bound_passed_between_the_grid_points_fails():
                          stuck=np.zeros(res.num_samples, bool), constraints=[limit])
     assert not v.passed and "deflection" in v.failures[0]
     assert v.constraint_violation == pytest.approx((true - limit.upper) / 0.1, rel=1e-3)
+
+
+def test_a_peak_right_after_a_sample_is_measured_by_the_check_and_the_cuts():
+    # a unit mass leaving x = 0 at speed 1 and braked at 2 M per unit of time: x peaks at
+    # h / 4 half a grid step h = 1 / M after the sample and is 0 again at the next grid
+    # point, so on the grid the bound x <= 0 holds exactly; the check and the cut finder
+    # both find the peak (closed form x(s) = s - M s^2) and where it is
+    from ctrlfric.intersample import IntersampleGrid
+    from ctrlfric.verify import _bound_excess
+
+    M = 16
+    plant = frictional_plant(cf.mass_spring_chain([1.0], []))
+    time, u = np.array([0.0, 1.0]), np.array([-2.0 * M])
+    states = np.array([[0.0, 1.0 - M], [1.0, 1.0 - 2.0 * M]])
+    excess = _bound_excess(plant, time, u, states, 0.0, M, np.array([1.0, 0.0]), -np.inf, 0.0,
+                           1e-12)
+    assert excess == pytest.approx(0.25 / M, rel=1e-9)
+    grid = IntersampleGrid(plant.A, plant.B, row=[1.0, 0.0])
+    least, where = grid.minima(states, u, 0.0, 1.0, M, sign=-1.0, below=0.0, edges=True)
+    assert -least[0] == pytest.approx(0.25 / M, rel=1e-9)
+    assert where[0] == pytest.approx(0.5 / M, rel=1e-9)
+    plain, _ = grid.minima(states, u, 0.0, 1.0, M, sign=-1.0, below=0.0)
+    assert -plain[0] <= 1e-15  # without the edge the grid's own answer: no excess
