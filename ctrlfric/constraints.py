@@ -23,8 +23,9 @@ In the LP a state bound at sample ``k`` is the row
 ``r = max |c_i D_i|``), held exactly; between the samples a cut row at
 ``t_k + f dt`` is elastic with the slack ``sigma`` of the final rows.  Cuts
 are placed where the output, on four times the velocity's sub-sample grid
-with each interval's extreme refined between the grid points, passes the
-bound by more than ``1e-8 r``; the verification measures the same way and
+with each interval's extreme refined between the grid points (and just after
+a sample, from the output's exact slope there), passes the bound by more than
+``1e-8 r``; the verification measures the same way and
 accepts ``1e-6 r``.
 """
 
