@@ -59,7 +59,7 @@ __all__ = ["CondensedLP", "block_length"]
 #: faster than the banded LP (1089 floor rows at N = 1600: 0.27 s against 0.39 s)
 MAX_ROW_FRACTION = 1.0
 #: rounds of row generation in one solve before the grid is handed over (sample rows
-#: and, near the minimum time, state-bound cuts: 6 rounds at most on bench_constraints)
+#: and, near the minimum time, state-bound cuts: 7 rounds at most on bench_constraints)
 MAX_GENERATION_ROUNDS = 16
 #: relative step in t_f of the derivative's difference (as RestToRestLP's)
 DERIVATIVE_STEP = 1e-7
