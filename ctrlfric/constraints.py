@@ -21,7 +21,9 @@ constraints hold at the samples only.
 In the LP a state bound at sample ``k`` is the row
 ``(c . D) z_k / r`` within ``[lower, upper] / r`` (``D`` the state scale,
 ``r = max |c_i D_i|``), held exactly; between the samples a cut row at
-``t_k + f dt`` is elastic with the slack ``sigma`` of the final rows.  Cuts
+``t_k + f dt`` is elastic with the slack ``sigma`` of the final rows, which
+the exact LP accepts up to ``1e-7`` (``lp.EXACT_TOLERANCE``): up to 1.1e-7 r
+measured on random chains.  Cuts
 are placed where the output, on four times the velocity's sub-sample grid
 with each interval's extreme refined between the grid points (and just after
 a sample, from the output's exact slope there), passes the bound by more than
