@@ -232,7 +232,15 @@ class IntersampleGrid:
 
     def grid_values(self, states, inputs, bias, dt, points):
         """Output at the fractions ``j / points``, ``j = 0..points`` (samples included) of
-        every interval, shape ``(points + 1, N)``."""
+        every interval, shape ``(points + 1, N)``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> grid = IntersampleGrid(np.array([[0.0, 1.0], [0.0, 0.0]]), np.array([0.0, 1.0]), 1)
+        >>> grid.grid_values(np.array([[0.0, 0.5], [0.0, 1.0]]), [1.0], 0.0, 1.0, 4)[:, 0]
+        array([0.  , 0.25, 0.5 , 0.75, 1.  ])
+        """
         v = self.row @ states
         return np.vstack([v[:-1], self.velocities(states, inputs, bias, dt, points), v[1:]])
 
@@ -390,6 +398,24 @@ def bound_cuts(lp, states, inputs, N, dt):
 
     The condensed LP calls it on each relaxation, so that the points enter as rows
     of the same solve (:mod:`ctrlfric.condensed`).
+
+    Returns
+    -------
+    list of (int, int, float)
+        As :func:`find_bound_cuts`.
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> from ctrlfric.lp import RestToRestLP
+    >>> plant = cf.plant.frictional_plant(cf.mass_spring_chain([1.0, 1.0], 1.0))
+    >>> stretch = ([-1, 1, 0, 0], -0.2, 0.2)
+    >>> lp = RestToRestLP(plant, [0, 0, 0, 0], [1, 1, 0, 0], -1, 1, time_scale=2.0,
+    ...                   velocity_epsilon=1e-6, breakaway_margin=1e-6, state_bounds=[stretch])
+    >>> sol = lp.solve(6.0, 6, exact=True)
+    >>> cuts = bound_cuts(lp, sol.states, sol.inputs, 6, 1.0)
+    >>> cuts == find_bound_cuts(lp, sol), sorted({k for _, k, _ in cuts})
+    (True, [1, 4])
     """
     if not lp.state_bounds:
         return []

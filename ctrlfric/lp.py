@@ -352,7 +352,19 @@ class RestToRestLP:
 
     def bound_cut_terms(self, tf, N, bounds):
         """:meth:`cut_terms` of the state-bound cuts ``bounds`` alone, ``(b, k, f)`` in
-        that order, with their keys (the condensed LP adds them during a solve)."""
+        that order, with their keys (the condensed LP adds them during a solve).
+
+        Examples
+        --------
+        >>> import ctrlfric as cf
+        >>> plant = cf.plant.frictional_plant(cf.mass_spring_chain([1.0, 1.0], 1.0))
+        >>> lp = RestToRestLP(plant, [0, 0, 0, 0], [1, 1, 0, 0], -1, 1, time_scale=2.0,
+        ...                   velocity_epsilon=1e-6, breakaway_margin=1e-6,
+        ...                   state_bounds=[([-1, 1, 0, 0], -0.2, 0.2)])
+        >>> k, state_coef, input_coef, bound, keys = lp.bound_cut_terms(6.0, 6, [(0, 2, 0.5)])
+        >>> k.tolist(), keys  # a row for each side of |x2 - x1| <= 0.2 at t_2 + dt / 2
+        ([2, 2], [('bound', 0, 2, 0.5, -1), ('bound', 0, 2, 0.5, 1)])
+        """
         terms, names = [], []
         self._bound_terms(tf, N, bounds, terms, names)
         return self._stack_terms(terms) + (names,)
