@@ -32,8 +32,7 @@ from scipy.linalg import expm
 from .equivalent import stuck_intervals
 
 __all__ = ["IntersampleGrid", "CutSet", "find_cuts", "find_bound_cuts", "bound_cuts",
-           "fastest_period",
-           "expm_batch"]
+           "fastest_period", "expm_batch"]
 
 #: sub-sample points per period of the fastest mode
 POINTS_PER_PERIOD = 16
@@ -369,8 +368,10 @@ def find_bound_cuts(lp, solution):
     list of (int, int, float)
         ``(b, k, f)``: bound ``b`` passed inside interval ``k`` by more than
         ``1e-8`` of its row scale on ``BOUND_GRID_REFINEMENT`` times the
-        velocity's sub-sample grid (the verification's); the cut keeps it at
-        ``t_k + f dt``, at the worst grid point and at the fractions ``SPREAD``.
+        velocity's sub-sample grid (the verification's), the interval's extreme
+        refined between the grid points and just after its samples
+        (:meth:`IntersampleGrid.minima` with ``edges``); the cut keeps it at
+        ``t_k + f dt``, at that extreme and at the fractions ``SPREAD``.
 
     Examples
     --------
