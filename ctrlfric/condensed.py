@@ -61,6 +61,9 @@ MAX_ROW_FRACTION = 1.0
 #: rounds of row generation in one solve before the grid is handed over (sample rows
 #: and, near the minimum time, state-bound cuts: 7 rounds at most on bench_constraints)
 MAX_GENERATION_ROUNDS = 16
+#: simplex pivots per column and row of a loaded LP above which HiGHS stops (and the
+#: grid goes to the banded LP): 1.0 at most on bench_constraints, N = 200 to 1600
+ITERATION_LIMIT = 4
 #: relative step in t_f of the derivative's difference (as RestToRestLP's)
 DERIVATIVE_STEP = 1e-7
 
@@ -467,8 +470,9 @@ class CondensedLP:
         _, _, ia, isg, ncol = self.layout(N)
         c, lb, ub = self._columns(N, exact)
         h = _load(A, const, lower, upper, c, lb, ub, tol, time_limit)
-        self._warm_start(h, N, row_keys, lb, ub)
-        iterations, cold = 0, False
+        # a run from scratch is one that neither starts from a basis nor has rows added
+        cold = not self._warm_start(h, N, row_keys, lb, ub)
+        iterations = 0
         for _ in range(MAX_GENERATION_ROUNDS):
             h.run()
             iterations += int(h.getInfo().simplex_iteration_count)
@@ -482,11 +486,19 @@ class CondensedLP:
                 h.run()
                 iterations += int(h.getInfo().simplex_iteration_count)
                 status = h.getModelStatus()
-            if status != highspy.HighsModelStatus.kOptimal:
+            if status == highspy.HighsModelStatus.kInfeasible:
                 # an infeasible claim is rare (the rows are elastic but for the sample
                 # rows) and HiGHS was seen to make it wrongly on an ill-conditioned chain
                 # (a six-mass chain the reference LP solves): the banded LP decides
                 return None
+            if status != highspy.HighsModelStatus.kOptimal:
+                # numerical failure from scratch, or the iteration limit: this grid's
+                # bases are ill-conditioned (a state bound of relative degree 3 held at
+                # every sample of N = 1600, whose sampled inverse grows by 3.7 a sample:
+                # 0.5 s a failed solve, an exact one ran 49,000 pivots): banded for good
+                self.banded.add(N)
+                return None
+            cold = False  # rows are added below: a failure after them is retried
             x = np.asarray(h.getSolution().col_value)
             z = model.states(x[:N])
             new = self.violated(z, N, tol)
@@ -525,7 +537,8 @@ class CondensedLP:
         # basis whose vertex leaves the bounds was accepted by HiGHS only within its
         # tolerance (an ill-conditioned chain, 6e-4 seen): the banded LP answers instead
         x = _refine(basis, A, const, lower, upper, x, lb, ub, tol)
-        if x is None:
+        if x is None:  # so will the bases at the next t_f be: banded for good
+            self.banded.add(N)
             return None
         z = model.states(x[:N])
         dphi = None
@@ -587,18 +600,19 @@ class CondensedLP:
         self._basis[N] = (cols, dict(zip(row_keys, rows, strict=True)), basic)
 
     def _warm_start(self, h, N, row_keys, lb, ub):
-        """Start from the last basis on grid ``N`` (rows new since then basic)."""
+        """Start from the last basis on grid ``N`` (rows new since then basic); True
+        where it did."""
         import highspy
 
         prior = self._basis.get(N)
         if prior is None:
-            return
+            return False
         status = highspy.HighsBasisStatus
         cols, rows, basic = prior
         row_status = [rows.get(key, status.kBasic) for key in row_keys]
         new_rows = len(row_keys) - len(rows)
         if basic + new_rows != len(row_keys) or new_rows < 0:
-            return  # rows dropped since (the final conditions kept changed): cold start
+            return False  # rows dropped since (the final conditions kept changed): cold
         # a row keeps its kind of bounds, an input its box: only alpha's change (free in
         # the reach form, fixed at 1 in the exact one)
         col_status = list(cols)
@@ -608,6 +622,7 @@ class CondensedLP:
         basis.col_status, basis.row_status = col_status, row_status
         basis.valid = True
         h.setBasis(basis)
+        return True
 
 
 def _load(A, const, lower, upper, c, lb, ub, tol, time_limit):
@@ -622,6 +637,10 @@ def _load(A, const, lower, upper, c, lb, ub, tol, time_limit):
     # Devex pricing: on the constrained designs of bench_constraints it takes 10-25 % less
     # simplex time than HiGHS's default choice (steepest edge), the same on the paper's
     h.setOptionValue("simplex_dual_edge_weight_strategy", 1)
+    # a struggling simplex stops instead of running on (49,000 pivots, 18 s, seen on an
+    # ill-conditioned grid): no solve on bench_constraints takes more than 1.0 a column
+    # and row
+    h.setOptionValue("simplex_iteration_limit", int(ITERATION_LIMIT * (c.size + A.shape[0])))
     h.setOptionValue("primal_feasibility_tolerance", tol)
     h.setOptionValue("dual_feasibility_tolerance", tol)
     if time_limit is not None:

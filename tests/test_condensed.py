@@ -164,6 +164,28 @@ def test_row_limit_hands_the_grid_over(monkeypatch):
     np.testing.assert_allclose(sol.inputs, ref.inputs, atol=1e-6 * 500)
 
 
+@pytest.mark.parametrize("failure", ["iteration limit", "vertex off the bounds"])
+def test_numerical_failure_hands_the_grid_over_for_good(monkeypatch, failure):
+    # on an ill-conditioned grid (a speed limit of relative degree 3 held at every sample of
+    # N = 1600) HiGHS stopped with status 'Unknown' after 0.5 s at every t_f of the search,
+    # or its vertex, solved again, left the input bounds: the grid goes to the banded LP
+    # at the first failure, not at every solve.  The failures are forced here
+    if failure == "iteration limit":
+        monkeypatch.setattr(condensed, "ITERATION_LIMIT", 0.01)  # a few pivots
+    else:
+        monkeypatch.setattr(condensed, "_refine", lambda *args: None)
+    loads = []
+    load = condensed._load
+    monkeypatch.setattr(condensed, "_load", lambda *a: loads.append(1) or load(*a))
+    lp = _paper_lp(0.01, True, "auto")
+    sol = lp.solve(0.2291, 400, exact=True)
+    assert sol.backend == "clarabel" and 400 in lp._condensed.banded and len(loads) == 1
+    again = lp.solve(0.2292, 400, derivative=True)
+    assert again.backend == "clarabel" and len(loads) == 1  # HiGHS not tried again
+    ref = _paper_lp(0.01, True, "clarabel").solve(0.2291, 400, exact=True)
+    np.testing.assert_allclose(sol.inputs, ref.inputs, atol=1e-6 * 500)
+
+
 def test_infeasible_reach_is_reported_by_both_forms():
     # the breakaway force alone overshoots a tiny move in one long sample: no positive
     # velocity profile exists at this t_f in either form
