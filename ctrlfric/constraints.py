@@ -126,9 +126,13 @@ class SlewRate:
     ----------
     max_change : float
         Largest change between consecutive samples (N).  The verification
-        checks the applied (equivalent) input: where the body is held by
-        static friction it differs from the LP input by ``f_c``, so a limit
-        below ``f_c`` fails the verification of a design with stiction.
+        checks the applied (equivalent) input.  Under a slew rate the design
+        keeps the LP input on where the body is stuck and that input holds
+        it (``|u_k + spring| <= (1 - 1e-3) f_s``), instead of switching it
+        off as Eq. (15) does (a jump of up to ``f_s``, which failed every
+        stuck design's check), so the applied input meets the rate where
+        the LP input does; where the LP input would not hold the body,
+        Eq. (15) applies and a jump there fails the verification.
 
     Examples
     --------

@@ -602,7 +602,7 @@ def _equivalent_input(manoeuvre, lp, solution, N):
                                       lp.velocity_floor, _stuck_tolerance(manoeuvre))
     x = solution.states[:plant.nstates]
     spring = plant.applied_force(x, 0.0)
-    peak = None
+    peak = extremes = None
     if stuck.any():  # the spring force between the samples too (the LP's body only creeps)
         dt = solution.tf / N
         grid = IntersampleGrid(plant.A, plant.B, row=plant.A[plant.velocity_index] /
@@ -610,7 +610,11 @@ def _equivalent_input(manoeuvre, lp, solution, N):
         inner = grid.velocities(x, solution.inputs, friction.coulomb, dt,
                                 points_per_interval(dt, grid.period))
         peak = np.abs(inner).max(axis=0)
+        extremes = inner.min(axis=0), inner.max(axis=0)
+    # under a slew rate the LP input stays on where it holds the body: Eq. (15)'s switch-off
+    # is a jump of up to f_s in the applied input
     u_eq = equivalent_control(solution.inputs, stuck, friction.static, friction.coulomb,
                               spring_force=spring, hold_margin=get("equivalent.hold_margin"),
-                              spring_peak=peak)
+                              spring_peak=peak, keep_holding=lp.slew_rate is not None,
+                              spring_range=extremes)
     return stuck, arriving, u_eq

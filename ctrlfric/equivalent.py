@@ -2,6 +2,8 @@
 
 import numpy as np
 
+from .exceptions import CtrlfricError
+
 __all__ = ["equivalent_control", "stuck_intervals"]
 
 
@@ -41,7 +43,8 @@ def stuck_intervals(frictional_velocity, velocity_floor, tolerance):
 
 
 def equivalent_control(inputs, stuck, static, coulomb, arriving=None, spring_force=None,
-                       hold_margin=1e-3, spring_peak=None):
+                       hold_margin=1e-3, spring_peak=None, keep_holding=False,
+                       spring_range=None):
     """Equivalent input during stiction, the paper's equation (15), for the positive direction.
 
     While the body is stuck Coulomb friction does not act, so it is removed
@@ -79,6 +82,17 @@ def equivalent_control(inputs, stuck, static, coulomb, arriving=None, spring_for
         Largest ``|spring_force|`` within each interval (between the samples
         too); when given, the margin test uses it: the spring force may pass
         ``f_s`` between two samples where it is held at both.
+    keep_holding : bool, optional
+        Keep the LP input itself on a stuck interval where it holds the body,
+        ``|u_k + spring| <= (1 - hold_margin) f_s`` at both ends and over
+        ``spring_range`` when given (needs ``spring_force``), and on arrival
+        intervals: the applied input then changes only where the LP input
+        does, so a slew rate the LP input meets (:class:`ctrlfric.SlewRate`)
+        holds on it too.  Eq. (15) switches the input off instead, a jump
+        of up to ``f_s``.  Default False.
+    spring_range : (ndarray, ndarray), shapes (N,), optional
+        Smallest and largest signed spring force within each interval, for
+        ``keep_holding`` (``|u_k + s|`` is largest at one of them).
 
     Returns
     -------
@@ -90,8 +104,18 @@ def equivalent_control(inputs, stuck, static, coulomb, arriving=None, spring_for
     >>> cf.equivalent_control(np.array([500., 100., 300., -500.]),
     ...                       np.array([False, True, True, False]), 137, 111)
     array([ 500.,    0.,  189., -500.])
+
+    Held by the spring force ``-90 N``, the LP input ``100 N`` leaves ``10 N``
+    on the body, well inside ``f_s``: with ``keep_holding`` it stays on:
+
+    >>> cf.equivalent_control(np.array([500., 100., 300., -500.]),
+    ...                       np.array([False, True, True, False]), 137, 111,
+    ...                       spring_force=np.array([0., -90., -90., -90., 0.]),
+    ...                       keep_holding=True)
+    array([ 500.,  100.,  189., -500.])
     """
-    u = np.asarray(inputs, dtype=float).copy()
+    raw = np.asarray(inputs, dtype=float)
+    u = raw.copy()
     stuck = np.asarray(stuck, dtype=bool)
     u[stuck] -= coulomb
     in_band = stuck & (np.abs(u) < static)
@@ -102,6 +126,18 @@ def equivalent_control(inputs, stuck, static, coulomb, arriving=None, spring_for
             peak = np.maximum(peak, np.abs(np.asarray(spring_peak, dtype=float)))
         in_band &= peak <= (1.0 - hold_margin) * static
     u[in_band] = 0.0
+    if keep_holding:
+        if spring_force is None:
+            raise CtrlfricError("keep_holding needs spring_force: the force on the body "
+                                "decides whether the LP input holds it")
+        signed = np.asarray(spring_force, dtype=float)
+        net = np.maximum(np.abs(raw + signed[:-1]), np.abs(raw + signed[1:]))
+        if spring_range is not None:
+            for extreme in spring_range:
+                net = np.maximum(net, np.abs(raw + np.asarray(extreme, dtype=float)))
+        holds = stuck & (net <= (1.0 - hold_margin) * static)
+        u[holds] = raw[holds]
+        return u  # arrival inputs kept: the LP input slows the body as the LP modelled
     if arriving is not None:
         arriving = np.asarray(arriving, dtype=bool) & ~stuck
         u[arriving & (np.abs(u - coulomb) < static)] = 0.0

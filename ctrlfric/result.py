@@ -62,7 +62,9 @@ class DesignResult(Tabular):
         Raw LP input samples (held on each interval).
     inputs_equivalent : ndarray, shape (N,)
         Equivalent input of Eq. (15): Coulomb friction removed while stuck,
-        zero inside the stiction band.
+        zero inside the stiction band; under a :class:`~ctrlfric.SlewRate`,
+        the LP input itself on the stuck intervals where it holds the body
+        (:func:`~ctrlfric.equivalent_control`, ``keep_holding``).
     states : ndarray, shape (nstates, N + 1)
         LP-predicted physical states at the samples.
     augmented_states : ndarray, shape (nextra, N + 1)

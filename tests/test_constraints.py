@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
-from oracles import Case, chain_matrices, propagate, reference_feasible
+from oracles import Case, chain_matrices, check_success, propagate, reference_feasible
 from test_property import cases
 
 import ctrlfric as cf
@@ -84,6 +84,27 @@ def test_velocity_limit_and_slew_rate(free):
     assert np.abs(v2).max() <= vmax + 1e-6 * 0.01 / res.tf  # 1e-6 of the scale L / t_f
     assert np.abs(np.diff(res.inputs_equivalent)).max() <= 400.0 * (1 + 1e-9)
     assert np.abs(np.diff(free.inputs_equivalent)).max() > 400.0  # it did bind
+
+
+@pytest.mark.parametrize("positive", [False, True])
+def test_a_slew_rate_holds_on_the_applied_input_through_stiction(free, positive):
+    # Eq. (15) switches the input off where the body sticks: a jump of up to f_s in the
+    # applied input, which failed every stuck design's slew check.  Where the LP input
+    # itself holds the body it stays on, and the applied input changes at the rate of the
+    # LP's.  Checked here: the rate on the applied input, and the design through the
+    # test's own propagation and the solve_ivp stick-slip integrator (check_success)
+    slew = 0.1 * EX.umax
+    res = cf.design_rest_to_rest(EX.sys, free.final_state, umax=EX.umax, friction=EX.friction,
+                                 num_samples=200, positive=positive,
+                                 constraints=[cf.SlewRate(slew)])
+    assert res.stuck.any()  # the case in question
+    assert res.success, res.message
+    assert np.abs(np.diff(res.inputs_equivalent)).max() <= slew * (1 + 1e-9)
+    assert check_success(_case(res, 0.01), res) == []
+    # Eq. (15) on the same LP input would fail the rate: the check can fail
+    paper = cf.equivalent_control(res.inputs, res.stuck, EX.friction.static,
+                                  EX.friction.coulomb)
+    assert np.abs(np.diff(paper)).max() > 1.5 * slew
 
 
 def test_a_violated_constraint_fails_verification(free):

@@ -36,6 +36,27 @@ def test_arrival_inputs_in_the_band_are_switched_off():
     np.testing.assert_array_equal(out, [0.0, 400.0])  # |120 - 111| < 137; |400 - 111| > 137
 
 
+def test_keep_holding_keeps_the_lp_input_where_it_holds_the_body():
+    u = np.array([500.0, 100.0, 100.0, 300.0, 120.0])
+    stuck = np.array([False, True, True, True, False])
+    arriving = np.array([False, False, False, False, True])
+    spring = np.array([0.0, -90.0, -90.0, 40.0, -90.0, 0.0])
+    out = cf.equivalent_control(u, stuck, FS, FC, arriving=arriving, spring_force=spring,
+                                keep_holding=True)
+    # |100 - 90| = 10 holds; |100 + 40| = 140 > 137 at one end: Eq. (15), switched off
+    # (|100 - 111| < 137 and |spring| in the band); |300 + 40| holds neither: 300 - 111;
+    # the arrival input is kept
+    np.testing.assert_allclose(out, [500.0, 100.0, 0.0, 300.0 - FC, 120.0])
+    # between the samples the spring force reaches -250 on the second interval
+    low = np.array([0.0, -250.0, -90.0, -90.0, -90.0])
+    high = np.array([0.0, -90.0, 40.0, 40.0, 0.0])
+    ranged = cf.equivalent_control(u, stuck, FS, FC, spring_force=spring, keep_holding=True,
+                                   spring_range=(low, high))
+    assert ranged[1] == 0.0  # |100 - 250| = 150 > 137: not held by the LP input
+    with pytest.raises(cf.CtrlfricError, match="spring_force"):
+        cf.equivalent_control(u, stuck, FS, FC, keep_holding=True)
+
+
 @pytest.mark.parametrize("velocity, stuck, arriving", [
     ([0.0, 1.0, 1.0], [False, False], [False, False]),
     ([0.0, 1.0, 0.0, 0.0, 1.0], [False, False, True, False], [False, True, False, False]),

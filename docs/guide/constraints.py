@@ -55,9 +55,11 @@ fig.tight_layout()
 # ## A slew-rate limit, and a constraint of your own
 #
 # {class}`ctrlfric.SlewRate` bounds `|u_{k+1} - u_k|`.  The verification
-# checks it on the input that is applied (the equivalent input of Eq. 15:
-# where the body is held by static friction it differs from the LP input by
-# `f_c`).  A callable receives the states `x` (physical units, one column per
+# checks it on the input that is applied.  Eq. (15) switches the input off
+# where the body sticks, a jump of up to `f_s`; under a slew rate the LP
+# input stays on instead wherever it holds the body by itself
+# (`|u_k + spring force| < f_s`), so the applied input changes only as fast
+# as the LP's.  A callable receives the states `x` (physical units, one column per
 # sample), the inputs `u` and the sample times `t` as cvxpy expressions:
 
 # %%
