@@ -27,7 +27,12 @@ the previous LP on the same grid: a few milliseconds at ``N = 400`` against
 the banded interior-point LP's 10 to 25 (:mod:`ctrlfric.lp`), which remains
 the fallback (:meth:`CondensedLP.solve` returns None) when the simplex
 fails or calls the LP infeasible, its vertex leaves the bounds, or more
-than ``MAX_ROW_FRACTION`` of the sample rows are in play.
+than ``MAX_ROW_FRACTION`` of the sample rows are in play.  All but an
+infeasible claim hand the grid over for good: on a fine grid with a state
+bound held at every sample of an arc, the bases are ill-conditioned at
+every ``t_f`` (N = 1600, limits at half the free peaks: HiGHS stopped with
+status 'Unknown' after 0.5 s each time, or its refined vertex left the
+bounds).
 
 The solution is a vertex, and the basic columns are solved once more from
 the rows themselves, so the inputs, propagated through the LP's discrete

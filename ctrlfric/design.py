@@ -505,8 +505,14 @@ def _result(manoeuvre, augmentation, lp, search, settings, started, lp_solves, c
     time = np.linspace(0.0, search.tf, N + 1)
     nx = manoeuvre.plant.nstates
     checked = _time.perf_counter()
-    verification = verify_input(manoeuvre, time, manoeuvre.mirror(solution.inputs),
-                                manoeuvre.mirror(u_eq), stuck=stuck, constraints=constraints)
+    try:
+        verification = verify_input(manoeuvre, time, manoeuvre.mirror(solution.inputs),
+                                    manoeuvre.mirror(u_eq), stuck=stuck,
+                                    constraints=constraints)
+    except CtrlfricError as err:  # the stick-slip simulation would be too long
+        hint = _sampling_hint(manoeuvre.plant, search.tf, N)
+        raise type(err)(f"the design at t_f = {search.tf:.6g} s cannot be verified: {err}"
+                        + (f"; {hint}" if hint else "")) from None
     certified = objective == "time" and bool(
         search.tf - search.lower <= 1.01 * settings.tf_rtol * search.tf)
     return DesignResult(

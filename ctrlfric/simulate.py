@@ -26,6 +26,7 @@ from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 from scipy.optimize import brentq
 
+from .config import get
 from .exceptions import CtrlfricError
 from .friction import Friction
 from .plant import frictional_plant
@@ -35,6 +36,9 @@ __all__ = ["simulate_friction", "FrictionResponseData", "STUCK", "SLIDING_POSITI
            "SLIDING_NEGATIVE"]
 
 STUCK, SLIDING_POSITIVE, SLIDING_NEGATIVE = 0, 1, -1
+#: a mode that ends within this fraction of a sub-step (or of its grid interval, if shorter)
+#: ends at once: three such in a row are the stick-slip boundary, held stuck a sub-step
+ZENO_FRACTION = 1e-9
 
 
 class FrictionResponseData(ct.TimeResponseData):
@@ -318,7 +322,12 @@ def simulate_friction(sys, time, inputs, friction=None, initial_state=0, *, x0=N
     Raises
     ------
     CtrlfricError
-        Bad grid, inputs or state, or an unknown method.
+        Bad grid, inputs or state, or an unknown method; or a simulation of
+        more sub-steps (``16`` a period of the fastest mode) than
+        ``ctrlfric.config`` ``'simulate.max_substeps'`` (200,000 by default:
+        up to a minute) and 16 a grid interval: an input held for many
+        periods of a fast mode (a grid that resolves the mode needs at most
+        8 an interval).
 
     Notes
     -----
@@ -361,6 +370,17 @@ def simulate_friction(sys, time, inputs, friction=None, initial_state=0, *, x0=N
     eig = np.abs(np.linalg.eigvals(plant.A))
     wmax = eig.max() if eig.size and eig.max() > 0 else 0.0
     substep = 2 * np.pi / wmax / 16 if wmax > 0 else np.inf
+    substeps = (t[-1] - t[0]) / substep
+    # a grid that resolves the fastest mode (intervals up to half its period) needs at most
+    # 8 a grid interval: only a longer hold of the input counts against the limit
+    limit = max(get("simulate.max_substeps"), 16 * u.size)
+    if substeps > limit:
+        raise CtrlfricError(
+            f"the stick-slip simulation needs {substeps:.3g} sub-steps (16 per period of "
+            f"the fastest mode, {2 * np.pi / wmax:.3g} s, over {t[-1] - t[0]:.3g} s), more "
+            f"than {limit:.3g} (ctrlfric.config 'simulate.max_substeps', or 16 a grid "
+            "interval): hold the input for shorter intervals (a grid that resolves the "
+            "mode), or raise that limit")
 
     if x[vel] != 0:
         mode = SLIDING_POSITIVE if x[vel] > 0 else SLIDING_NEGATIVE
@@ -374,10 +394,14 @@ def simulate_friction(sys, time, inputs, friction=None, initial_state=0, *, x0=N
             events.append((float(tk), "breakaway"))
             trace[-1] = mode
         remaining = t[k + 1] - tk
+        # a mode that lasts no longer than this (rounding of the event times) ends at once
+        instant = ZENO_FRACTION * min(remaining, substep)
         zero_run = 0
         while remaining > 0:
             # a mode switch that ends at once, again and again, is the boundary between
-            # stick and slip: hold the body stuck for one sub-step (no Zeno chatter)
+            # stick and slip: hold the body stuck for one sub-step (no Zeno chatter; with
+            # method='ivp' the modes were seen to last 8e-15 s each, stick, breakaway,
+            # stick, ..., 1e12 of them to the end of the interval)
             forced = zero_run >= 3
             if forced:
                 mode = STUCK
@@ -418,7 +442,7 @@ def simulate_friction(sys, time, inputs, friction=None, initial_state=0, *, x0=N
                 new = modes.after_zero_velocity(x, 0.0 if final else uk)
                 kind = "stick" if new == STUCK else "reversal"
             events.append((float(tk + tau), kind))
-            zero_run = zero_run + 1 if tau == 0 else 0
+            zero_run = zero_run + 1 if tau <= instant else 0
             trace[-1] = new
             mode = new
             tk, remaining = tk + tau, remaining - tau

@@ -1,5 +1,7 @@
 """User constraints and fixed-time designs, checked against the test's own references."""
 
+import dataclasses
+
 import cvxpy as cp
 import numpy as np
 import pytest
@@ -9,6 +11,7 @@ from oracles import Case, chain_matrices, check_success, propagate, reference_fe
 from test_property import cases
 
 import ctrlfric as cf
+from ctrlfric.intersample import fastest_period
 
 EX = cf.paper.two_mass_example()
 
@@ -272,3 +275,54 @@ def test_random_chains_keep_a_binding_deflection_limit_between_the_samples(case,
         return  # reported as failed: not a false claim
     assert res.tf >= free.tf * (1 - 1e-7)
     assert np.abs(_dense_output(res, stretch)).max() <= limit + 1e-6 * abs(case.distance)
+
+
+def _sticking(case, scale):
+    """``case`` with its move set to ``scale`` times the distance the rigid chain covers in
+    half the slowest period at full input: moves about as long as that period, where
+    designs hold the frictional body stuck while the others catch up (the paper's 0.01 m)."""
+    n = len(case.masses)
+    K = np.zeros((n, n))
+    for i, k in enumerate(case.springs):
+        K[i:i + 2, i:i + 2] += k * np.array([[1.0, -1.0], [-1.0, 1.0]])
+    w2 = np.linalg.eigvals(np.linalg.solve(np.diag(case.masses), K)).real
+    period = 2 * np.pi / np.sqrt(np.sort(w2)[1])
+    move = scale * (case.umax - case.coulomb) / sum(case.masses) * (period / 2) ** 2
+    return dataclasses.replace(case, distance=float(np.sign(case.distance) * move))
+
+
+@pytest.mark.filterwarnings("ignore::ctrlfric.exceptions.VerificationWarning")
+@pytest.mark.filterwarnings("ignore::ctrlfric.exceptions.SamplingWarning")
+@settings(settings.get_profile("ci"), max_examples=20)
+@given(cases(max_masses=3, samples=(60, 120)), st.floats(0.05, 0.5), st.floats(0.3, 3.0))
+def test_random_chains_with_friction_keep_a_slew_rate_on_the_applied_input(case, factor,
+                                                                           scale):
+    # a slew rate below the free design's largest step on random frictional chains, moves
+    # about as long as the slowest period (about half of these designs stick; the
+    # equivalent input of Eq. (15) failed the rate on 5 of 8 seeded ones): every success
+    # meets the rate on the input that is applied, and is right by the test's own
+    # propagation and the solve_ivp stick-slip integrator
+    assume(case.friction is not None and case.desensitize is None and len(case.masses) > 1)
+    case = _sticking(case, scale)
+    sys = case.sys()
+    kw = dict(umax=case.umax, friction=case.friction, positive=case.positive,
+              num_samples=case.num_samples)
+    target = cf.rigid_translation(sys, case.distance)
+    try:
+        free = cf.design_rest_to_rest(sys, target, **kw)
+    except (cf.InfeasibleError, cf.SolverError):
+        return  # (refusals are the subject of test_property)
+    assume(free.success)
+    # sampled well enough for the input to shape every mode (else the design warns): on a
+    # grid 3 times that interval, with f_s = f_c, the solve_ivp integrator was seen to
+    # graze a breakaway (stick, breakaway, stick at one time) that the exact one slides on
+    assume(free.dt <= 0.5 * fastest_period(chain_matrices(case)[0]))
+    slew = factor * np.abs(np.diff(free.inputs_equivalent)).max()
+    try:
+        res = cf.design_rest_to_rest(sys, target, constraints=[cf.SlewRate(slew)], **kw)
+    except (cf.InfeasibleError, cf.SolverError):
+        return
+    if not res.success:
+        return  # reported as failed: not a false claim
+    assert np.abs(np.diff(res.inputs_equivalent)).max() <= slew * (1 + 1e-9)
+    assert check_success(_case(res, case.distance), res) == []

@@ -166,3 +166,27 @@ def test_arrival_at_rest_at_the_final_time_is_a_stick(t1):
     res = cf.simulate_friction(sys, [0, t1, 2 * t1], [2.0, -1.0], cf.Friction(0.6, 0.5))
     assert res.events == [(pytest.approx(2 * t1, rel=1e-12), "stick")]
     np.testing.assert_allclose(res.final_state, [1.5 * t1 ** 2, 0.0], atol=1e-12)
+
+
+def test_a_hold_of_many_fast_periods_is_refused_not_simulated_for_hours():
+    # a 1.4e11 m move of a chain with a 208 Hz mode, 70 samples: the LP finds an input held
+    # for 7.5e4 s a sample, whose stick-slip check would take 1.7e10 sub-steps (it ran for
+    # minutes and took 16 GB before the limit); refused at once with what to change
+    sys = cf.mass_spring_chain([1.4038841592334752, 1.0], 1e6, dampers=7.950366605354028,
+                               actuated=1)
+    fr = cf.Friction(static=1.4538686755861963, coulomb=1.0)
+    with pytest.warns(cf.SamplingWarning):
+        with pytest.raises(cf.CtrlfricError, match=r"cannot be verified.*1\.7\d?e\+10 sub-"
+                                                   r".*num_samples >="):
+            cf.design_rest_to_rest(sys, cf.rigid_translation(sys, 138988659317.05753),
+                                   umax=1.7446424107034355, friction=fr, positive=True,
+                                   num_samples=70)
+    # the limit counts only holds longer than a grid that resolves the mode needs: the
+    # paper's designs (8 sub-steps an interval at most) still run under a tiny limit
+    ex = cf.paper.two_mass_example()
+    res = cf.design_rest_to_rest(ex.sys, cf.rigid_translation(ex.sys, 0.01), umax=ex.umax,
+                                 friction=ex.friction, num_samples=200)
+    with cf.config.use(**{"simulate.max_substeps": 10}):
+        cf.simulate_friction(ex.sys, res.time, res.inputs_equivalent, ex.friction)
+        with pytest.raises(cf.CtrlfricError, match="simulate.max_substeps"):
+            cf.simulate_friction(ex.sys, [0.0, 100.0], [200.0], ex.friction)

@@ -56,9 +56,10 @@ print(res.summary())
 #
 # ctrlfric runs the input through an exact stick-slip simulation of Eqs. 1-3
 # (it detects every stop and breakaway).  For this long move the velocity
-# reaches zero only at the final time, where the body comes to rest (the one
-# event, a "stick" at t_f), so the simulation agrees with the LP's linear
-# prediction:
+# reaches zero only at the final time, where the body comes to rest: no
+# event before t_f (at most a "stick" at t_f itself, where rounding puts the
+# last velocity at or just below zero, 1e-16 m/s), so the simulation agrees
+# with the LP's linear prediction:
 
 # %%
 sim = cf.simulate_friction(sys, res.time, res.inputs_equivalent, friction)
@@ -75,8 +76,8 @@ print("first force", res.inputs[0], "N >= static friction", friction.static, "N"
 
 # %%
 # answer check: no stop before t_f, a breakaway first force, and the target reached
-assert [kind for _, kind in sim.events] == ["stick"]
-assert abs(sim.events[0][0] - res.tf) < 1e-9 * res.tf and sim.states[2, 1:-1].min() > 0
+assert all(kind == "stick" and abs(t - res.tf) < 1e-9 * res.tf for t, kind in sim.events)
+assert sim.states[2, 1:-1].min() > 0
 assert res.inputs[0] >= friction.static
 assert np.allclose(sim.final_state, res.final_state, atol=1e-6 * 0.1)
 

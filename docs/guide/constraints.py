@@ -74,6 +74,23 @@ print(f"slew rate and gentle start: t_f = {custom.tf:.5f} s "
       f"(bracket {custom.tf_lower:.6f} to {custom.tf:.6f}), verified: {custom.success}")
 
 # %% [markdown]
+# On an arc where the deflection limit binds, the minimum-time input
+# chatters between its limits: holding a sampled output on a bound at every
+# sample asks for the inverse of the sampled model, whose sampling zero at
+# about `-1` (two integrations from the input to the deflection; `-3.7` for
+# three, a speed limit on the second body) makes it alternate.  A slew rate
+# smooths it for a little time:
+
+# %%
+smooth = cf.design_rest_to_rest(ex.sys, target, umax=ex.umax, friction=ex.friction,
+                                constraints=[cf.deflection_limit(0, 1, 2e-3),
+                                             cf.SlewRate(10.0)])
+for res, label in ((limited, "2 mm"), (smooth, "2 mm and 10 N a sample")):
+    turns = int(np.sum(np.diff(np.sign(np.diff(res.inputs))) != 0))
+    print(f"{label}: t_f = {res.tf:.5f} s, the input turns {turns} times, "
+          f"verified: {res.success}")
+
+# %% [markdown]
 # ## Fixed final time: fuel, peak force, energy
 #
 # {func}`ctrlfric.design_fixed_time` keeps every constraint of the design,
