@@ -36,9 +36,11 @@ __all__ = ["simulate_friction", "FrictionResponseData", "STUCK", "SLIDING_POSITI
            "SLIDING_NEGATIVE"]
 
 STUCK, SLIDING_POSITIVE, SLIDING_NEGATIVE = 0, 1, -1
-#: a mode that ends within this fraction of a sub-step (or of its grid interval, if shorter)
-#: ends at once: three such in a row are the stick-slip boundary, held stuck a sub-step
+#: a mode that ends within this fraction of a sub-step (or of its grid interval, if
+#: shorter) is a rounding step: ZENO_RUN of them in a row (or three that end at once) are
+#: the stick-slip boundary, held stuck a sub-step
 ZENO_FRACTION = 1e-9
+ZENO_RUN = 20
 
 
 class FrictionResponseData(ct.TimeResponseData):
@@ -396,13 +398,14 @@ def simulate_friction(sys, time, inputs, friction=None, initial_state=0, *, x0=N
         remaining = t[k + 1] - tk
         # a mode that lasts no longer than this (rounding of the event times) ends at once
         instant = ZENO_FRACTION * min(remaining, substep)
-        zero_run = 0
+        zero_run = tiny_run = 0
         while remaining > 0:
             # a mode switch that ends at once, again and again, is the boundary between
             # stick and slip: hold the body stuck for one sub-step (no Zeno chatter; with
             # method='ivp' the modes were seen to last 8e-15 s each, stick, breakaway,
-            # stick, ..., 1e12 of them to the end of the interval)
-            forced = zero_run >= 3
+            # stick, ..., 1e12 of them to the end of the interval; a few such steps do
+            # occur where the body grazes the boundary and goes on)
+            forced = zero_run >= 3 or tiny_run >= ZENO_RUN
             if forced:
                 mode = STUCK
                 x = np.array(x, dtype=float)
@@ -411,7 +414,7 @@ def simulate_friction(sys, time, inputs, friction=None, initial_state=0, *, x0=N
                                           min(remaining, substep) if forced else remaining,
                                           substep, detect=not forced)
             if forced:
-                zero_run = 0
+                zero_run = tiny_run = 0
                 times.extend(tk + np.asarray(ts))
                 states.extend(xs)
                 inputs_out.extend([uk] * len(ts))
@@ -442,7 +445,8 @@ def simulate_friction(sys, time, inputs, friction=None, initial_state=0, *, x0=N
                 new = modes.after_zero_velocity(x, 0.0 if final else uk)
                 kind = "stick" if new == STUCK else "reversal"
             events.append((float(tk + tau), kind))
-            zero_run = zero_run + 1 if tau <= instant else 0
+            zero_run = zero_run + 1 if tau == 0 else 0
+            tiny_run = tiny_run + 1 if tau <= instant else 0
             trace[-1] = new
             mode = new
             tk, remaining = tk + tau, remaining - tau

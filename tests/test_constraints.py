@@ -313,9 +313,10 @@ def test_random_chains_with_friction_keep_a_slew_rate_on_the_applied_input(case,
     except (cf.InfeasibleError, cf.SolverError):
         return  # (refusals are the subject of test_property)
     assume(free.success)
-    # sampled well enough for the input to shape every mode (else the design warns): on a
-    # grid 3 times that interval, with f_s = f_c, the solve_ivp integrator was seen to
-    # graze a breakaway (stick, breakaway, stick at one time) that the exact one slides on
+    # sampled well enough for the input to shape every mode (else the design warns): on
+    # grids 3 times that interval, with f_s = f_c, the solve_ivp integrator was seen to
+    # stick again at a breakaway (stick, breakaway, stick at one time, held a sub-step by
+    # its Zeno guard) that the exact one slides through, 9e-6 to 1.4e-5 L apart at the end
     assume(free.dt <= 0.5 * fastest_period(chain_matrices(case)[0]))
     slew = factor * np.abs(np.diff(free.inputs_equivalent)).max()
     try:
