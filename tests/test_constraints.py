@@ -236,6 +236,22 @@ def test_cuts_during_the_search_give_the_minimum_of_cuts_after_it(free, monkeypa
     assert early.lp_solves <= late.lp_solves
 
 
+def _free_design(case):
+    """The case's plant, target, design keywords and its unconstrained design (hypothesis
+    skips the case where that design is refused or unverified: refusals are the subject
+    of test_property)."""
+    sys = case.sys()
+    kw = dict(umax=case.umax, friction=case.friction, positive=case.positive,
+              num_samples=case.num_samples)
+    target = cf.rigid_translation(sys, case.distance)
+    try:
+        free = cf.design_rest_to_rest(sys, target, **kw)
+    except (cf.InfeasibleError, cf.SolverError):
+        free = None
+    assume(free is not None and free.success)
+    return sys, target, kw, free
+
+
 @pytest.mark.filterwarnings("ignore::ctrlfric.exceptions.VerificationWarning")
 @pytest.mark.filterwarnings("ignore::ctrlfric.exceptions.SamplingWarning")
 @settings(settings.get_profile("ci"), max_examples=12)
@@ -251,15 +267,7 @@ def test_random_chains_keep_a_binding_deflection_limit_between_the_samples(case,
     # holds it at and between the samples (the test's own propagation, 64 points per
     # interval) to the stated 1e-6 L, and is no faster than the free design
     assume(len(case.masses) >= 2 and case.desensitize is None)
-    sys = case.sys()
-    kw = dict(umax=case.umax, friction=case.friction, positive=case.positive,
-              num_samples=case.num_samples)
-    target = cf.rigid_translation(sys, case.distance)
-    try:
-        free = cf.design_rest_to_rest(sys, target, **kw)
-    except (cf.InfeasibleError, cf.SolverError):
-        return  # (refusals are the subject of test_property)
-    assume(free.success)
+    sys, target, kw, free = _free_design(case)
     a = case.actuated
     b = a + 1 if a + 1 < len(case.masses) else a - 1
     stretch = np.zeros(sys.nstates)
@@ -304,15 +312,7 @@ def test_random_chains_with_friction_keep_a_slew_rate_on_the_applied_input(case,
     # propagation and the solve_ivp stick-slip integrator
     assume(case.friction is not None and case.desensitize is None and len(case.masses) > 1)
     case = _sticking(case, scale)
-    sys = case.sys()
-    kw = dict(umax=case.umax, friction=case.friction, positive=case.positive,
-              num_samples=case.num_samples)
-    target = cf.rigid_translation(sys, case.distance)
-    try:
-        free = cf.design_rest_to_rest(sys, target, **kw)
-    except (cf.InfeasibleError, cf.SolverError):
-        return  # (refusals are the subject of test_property)
-    assume(free.success)
+    sys, target, kw, free = _free_design(case)
     # sampled well enough for the input to shape every mode (else the design warns): on
     # grids 3 times that interval, with f_s = f_c, the solve_ivp integrator was seen to
     # stick again at a breakaway (stick, breakaway, stick at one time, held a sub-step by
