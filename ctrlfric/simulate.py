@@ -326,8 +326,8 @@ def simulate_friction(sys, time, inputs, friction=None, initial_state=0, *, x0=N
     CtrlfricError
         Bad grid, inputs or state, or an unknown method; or a simulation of
         more sub-steps (``16`` a period of the fastest mode) than
-        ``ctrlfric.config`` ``'simulate.max_substeps'`` (200,000 by default:
-        up to a minute) and 16 a grid interval: an input held for many
+        ``ctrlfric.config`` ``'simulate.max_substeps'`` (200,000 by default,
+        at 0.2-0.6 ms each) and 16 a grid interval: an input held for many
         periods of a fast mode (a grid that resolves the mode needs at most
         8 an interval).
 
