@@ -290,10 +290,7 @@ def _sticking(case, scale):
     half the slowest period at full input: moves about as long as that period, where
     designs hold the frictional body stuck while the others catch up (the paper's 0.01 m)."""
     n = len(case.masses)
-    K = np.zeros((n, n))
-    for i, k in enumerate(case.springs):
-        K[i:i + 2, i:i + 2] += k * np.array([[1.0, -1.0], [-1.0, 1.0]])
-    w2 = np.linalg.eigvals(np.linalg.solve(np.diag(case.masses), K)).real
+    w2 = np.linalg.eigvals(-chain_matrices(case)[0][n:, :n]).real  # of M^-1 K
     period = 2 * np.pi / np.sqrt(np.sort(w2)[1])
     move = scale * (case.umax - case.coulomb) / sum(case.masses) * (period / 2) ** 2
     return dataclasses.replace(case, distance=float(np.sign(case.distance) * move))
