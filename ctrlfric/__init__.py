@@ -23,6 +23,7 @@ from .exceptions import (
                          NonCollocatedError,
                          SamplingWarning,
                          SolverError,
+                         VerificationError,
                          VerificationWarning,
 )
 from .friction import Friction
@@ -54,6 +55,6 @@ __all__ = [
     "design_sweep", "sweep_grid",
     "robust_tradeoff", "RobustTradeoff",
     "CtrlfricError", "ModelError", "NonCollocatedError", "InfeasibleError", "SolverError",
-    "VerificationWarning", "SamplingWarning",
+    "VerificationError", "VerificationWarning", "SamplingWarning",
     "config", "paper", "plant", "plots",
 ]

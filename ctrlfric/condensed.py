@@ -615,9 +615,12 @@ class CondensedLP:
         status = highspy.HighsBasisStatus
         cols, rows, basic = prior
         row_status = [rows.get(key, status.kBasic) for key in row_keys]
-        new_rows = len(row_keys) - len(rows)
-        if basic + new_rows != len(row_keys) or new_rows < 0:
-            return False  # rows dropped since (the final conditions kept changed): cold
+        kept = sum(key in rows for key in row_keys)
+        new_rows = len(row_keys) - kept
+        if kept != len(rows) or basic + new_rows != len(row_keys):
+            # rows dropped since (the final conditions kept changed, or breakaway rows
+            # became sliding ones): cold
+            return False
         # a row keeps its kind of bounds, an input its box: only alpha's change (free in
         # the reach form, fixed at 1 in the exact one)
         col_status = list(cols)
@@ -633,8 +636,6 @@ class CondensedLP:
 def _load(A, const, lower, upper, c, lb, ub, tol, time_limit):
     """A HiGHS instance holding ``min c.x`` over ``lower <= A x + const <= upper`` and
     ``lb <= x <= ub`` (no presolve, no scaling: the rows are scaled already)."""
-    import highspy
-
     h = _highs()
     h.setOptionValue("presolve", "off")
     h.setOptionValue("threads", 1)  # sweeps run designs in parallel processes
@@ -650,16 +651,33 @@ def _load(A, const, lower, upper, c, lb, ub, tol, time_limit):
     h.setOptionValue("dual_feasibility_tolerance", tol)
     if time_limit is not None:
         h.setOptionValue("time_limit", float(time_limit))
+    _pass_model(h, A, lower - const, upper - const, c, lb, ub)
+    return h
+
+
+def _pass_model(h, A, row_lower, row_upper, c, lb, ub):
+    """Hand HiGHS the LP as arrays (a third of a millisecond at N = 400; filling a
+    ``HighsLp`` field by field costs 1.4 ms, a tenth of a warm solve)."""
+    import highspy
+
+    rowwise = highspy.MatrixFormat.kRowwise
+    try:
+        status = h.passModel(c.size, A.shape[0], A.nnz, int(rowwise),
+                             int(highspy.ObjSense.kMinimize), 0.0, c, lb, ub, row_lower,
+                             row_upper, A.indptr, A.indices, A.data, np.zeros(c.size, np.int32))
+        if status == highspy.HighsStatus.kOk:
+            return
+    except TypeError:  # a highspy without the array form
+        pass
     model = highspy.HighsLp()
     model.num_col_, model.num_row_ = c.size, A.shape[0]
     model.col_cost_, model.col_lower_, model.col_upper_ = c, lb, ub
-    model.row_lower_, model.row_upper_ = lower - const, upper - const
-    model.a_matrix_.format_ = highspy.MatrixFormat.kRowwise
+    model.row_lower_, model.row_upper_ = row_lower, row_upper
+    model.a_matrix_.format_ = rowwise
     model.a_matrix_.start_ = A.indptr
     model.a_matrix_.index_ = A.indices
     model.a_matrix_.value_ = A.data
     h.passModel(model)
-    return h
 
 
 def _refine(basis, A, const, lower, upper, x, lb, ub, tol):

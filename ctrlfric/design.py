@@ -20,7 +20,13 @@ from .config import get
 from .constraints import SlewRate, StateBound, split_constraints
 from .convex import OBJECTIVES, convex_minimum_time, solve_convex
 from .equivalent import equivalent_control, stuck_intervals
-from .exceptions import CtrlfricError, InfeasibleError, SamplingWarning, SolverError
+from .exceptions import (
+    CtrlfricError,
+    InfeasibleError,
+    SamplingWarning,
+    SolverError,
+    VerificationError,
+)
 from .intersample import (
     IntersampleGrid,
     fastest_period,
@@ -83,6 +89,10 @@ def _check_size(lp, N):
 
 #: rounds of cuts (intersample velocity, breakaway, state bounds) added and searched again
 MAX_CUT_ROUNDS = 8
+#: a search that fails with breakaway rows in its LP is tried again with the body kept
+#: sliding at their samples, this many stuck tolerances above the velocity floor (the
+#: stuck rule calls a body stuck up to one)
+SLIDING_SPEED = 2.0
 #: reach solutions whose value lies this close to 1 are checked for cuts during the search
 EARLY_CUT_BAND = 1e-3
 #: the exact LP is solved again by HiGHS (a vertex, exact to rounding) when its
@@ -268,6 +278,10 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     SolverError
         Unknown solver, or the LP solvers failed (Clarabel, then HiGHS), or
         ``design.max_seconds`` passed.
+    VerificationError
+        The design's stick-slip check would take more than
+        ``simulate.max_substeps`` sub-steps (the message names the
+        ``num_samples`` that resolves the plant's fastest mode).
 
     Warns
     -----
@@ -377,6 +391,8 @@ def design_fixed_time(sys, final_state=None, tf=None, initial_state=0, *, umax, 
     CtrlfricError
         Bad arguments, as in :func:`design_rest_to_rest`, or an unknown
         objective.
+    VerificationError
+        As in :func:`design_rest_to_rest`.
 
     Examples
     --------
@@ -511,7 +527,7 @@ def _result(manoeuvre, augmentation, lp, search, settings, started, lp_solves, c
                                     constraints=constraints)
     except CtrlfricError as err:  # the stick-slip simulation would be too long
         hint = _sampling_hint(manoeuvre.plant, search.tf, N)
-        raise type(err)(f"the design at t_f = {search.tf:.6g} s cannot be verified: {err}"
+        raise VerificationError(f"the design at t_f = {search.tf:.6g} s cannot be verified: {err}"
                         + (f"; {hint}" if hint else "")) from None
     certified = objective == "time" and bool(
         search.tf - search.lower <= 1.01 * settings.tf_rtol * search.tf)
@@ -555,9 +571,9 @@ def _search(lp, manoeuvre, settings, started, callables=()):
         lp.add_cuts(N, solution.tf / N, velocity, breakaway, bounds)
         return True
 
-    def lp_first():
+    def lp_first(left=budget):
         return minimum_time(lp, N, T, rtol=rtol, coarse_samples=get("design.coarse_samples"),
-                            max_lp_solves=budget, tf_max=tf_max, deadline=deadline,
+                            max_lp_solves=left, tf_max=tf_max, deadline=deadline,
                             on_solution=cut_early)
 
     def lp_again(search, left):
@@ -579,9 +595,29 @@ def _search(lp, manoeuvre, settings, started, callables=()):
                                    rtol=rtol, tf_max=tf_max, max_solves=left,
                                    deadline=deadline)
 
+    def lp_path():
+        """The search with cuts; where it fails with breakaway rows in the LP, once more
+        with the body kept sliding at those samples (:meth:`RestToRestLP.keep_sliding`)."""
+        try:
+            return _with_cuts(lp, N, stuck_tolerance, lp_first, lp_again, budget)
+        except InfeasibleError as err:
+            used = lp.solve_count
+            if not getattr(lp.cuts.get(N), "breakaway", None) or used >= budget:
+                raise
+            moved = lp.keep_sliding(N, SLIDING_SPEED * stuck_tolerance)
+            early_rounds.clear()
+            try:
+                search, solves, rounds = _with_cuts(lp, N, stuck_tolerance,
+                                                    lambda: lp_first(budget - used), lp_again,
+                                                    budget - used)
+            except InfeasibleError as again:
+                raise InfeasibleError(f"{err}; again with the body kept sliding at the "
+                                      f"{moved} samples where it could not break loose from "
+                                      f"stiction: {again}") from None
+            return search, solves + used, rounds
+
     try:
-        search, solves, rounds = _with_cuts(lp, N, stuck_tolerance, lp_first, lp_again,
-                                            budget)
+        search, solves, rounds = lp_path()
         rounds += len(early_rounds) + lp.inline_cut_rounds
         if callables:
             found = search

@@ -11,6 +11,7 @@ __all__ = [
     "NonCollocatedError",
     "InfeasibleError",
     "SolverError",
+    "VerificationError",
     "VerificationWarning",
     "SamplingWarning",
 ]
@@ -49,6 +50,16 @@ class InfeasibleError(CtrlfricError):
 
 class SolverError(CtrlfricError):
     """The LP solver failed in a way that a change of settings may fix."""
+
+
+class VerificationError(CtrlfricError):
+    """A design was found but its verification would not end in reasonable time.
+
+    Its stick-slip simulation would take more than ``simulate.max_substeps``
+    sub-steps (an input held for thousands of periods of a mode that the
+    grid does not resolve).  The message names the ``num_samples`` that
+    resolves the mode.
+    """
 
 
 class VerificationWarning(UserWarning):

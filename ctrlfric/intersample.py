@@ -251,7 +251,7 @@ class IntersampleGrid:
 
 @dataclass
 class CutSet:
-    """Cut rows of one sample count: velocity points and breakaway samples.
+    """Cut rows of one sample count: velocity points, breakaway and sliding samples.
 
     Attributes
     ----------
@@ -264,6 +264,15 @@ class CutSet:
         kept ``>= f_s`` plus the breakaway margin.
     bounds : set of (int, int, float)
         ``(b, k, f)``: state bound ``b`` kept at ``t_k + f dt``.
+    sliding : set of int
+        Samples ``k`` at which the body is kept sliding, ``v_k >= eps +
+        sliding_speed``, so that it does not stop there and need to break
+        loose again.  Once ``sliding_speed`` is set (:meth:`RestToRestLP.keep_sliding`),
+        a restart with too little force is cut this way instead of by a
+        breakaway row.
+    sliding_speed : float
+        Speed above the floor ``eps`` of the sliding rows (physical units);
+        0 while restarts are cut by breakaway rows.
 
     Examples
     --------
@@ -277,9 +286,11 @@ class CutSet:
     velocity: set = field(default_factory=set)
     breakaway: set = field(default_factory=set)
     bounds: set = field(default_factory=set)
+    sliding: set = field(default_factory=set)
+    sliding_speed: float = 0.0
 
     def __len__(self):
-        return len(self.velocity) + len(self.breakaway) + len(self.bounds)
+        return len(self.velocity) + len(self.breakaway) + len(self.bounds) + len(self.sliding)
 
 
 def find_cuts(lp, solution, stuck_tolerance):
@@ -341,8 +352,8 @@ def find_cuts(lp, solution, stuck_tolerance):
     # the body leaves stiction at k (stuck on k - 1, sliding on k): Eq. (11) again
     force = lp.plant.applied_force(x[:, :-1], u)
     leaving = np.flatnonzero(stuck[:-1] & ~stuck[1:]) + 1
-    breakaway = [int(k) for k in leaving
-                 if force[k] < lp.breakaway_force * (1 - 1e-9) and int(k) not in cuts.breakaway]
+    breakaway = [int(k) for k in leaving if force[k] < lp.breakaway_force * (1 - 1e-9)
+                 and int(k) not in cuts.breakaway and int(k) not in cuts.sliding]
     return velocity, breakaway
 
 

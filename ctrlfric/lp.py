@@ -245,6 +245,8 @@ class RestToRestLP:
         self.inline_bound_cuts = None
         #: rounds of such cuts added so far
         self.inline_cut_rounds = 0
+        #: calls of :meth:`solve` so far (the design's budget counts them)
+        self.solve_count = 0
         #: final conditions that may be dropped as implied: condensed states, no box
         self.implied_candidates = (~np.isin(self.fixed_final, self.tracked)
                                    & (self.final_box == 0))
@@ -291,11 +293,45 @@ class RestToRestLP:
         return self.cuts[N]
 
     def add_cuts(self, N, dt, velocity=(), breakaway=(), bounds=()):
-        """Add cut rows at ``N`` samples (see :func:`ctrlfric.intersample.find_cuts`)."""
+        """Add cut rows at ``N`` samples (see :func:`ctrlfric.intersample.find_cuts`).
+
+        After :meth:`keep_sliding`, the ``breakaway`` samples become sliding rows.
+        """
         cuts = self.cut_set(N, dt)
         cuts.velocity.update(velocity)
-        cuts.breakaway.update(breakaway)
+        (cuts.sliding if cuts.sliding_speed > 0 else cuts.breakaway).update(breakaway)
         cuts.bounds.update(bounds)
+
+    def keep_sliding(self, N, speed):
+        """Cut restarts from stiction at ``N`` samples by keeping the body sliding.
+
+        A breakaway row (``force_k >= f_s``) is the right cut only while the
+        body stops just before sample ``k``: it stays in the LP at every other
+        ``t_f`` too, where it forces a push at ``k`` that the motion does not
+        need.  Where a stick-slip motion restarts at many samples in turn
+        (a heavy body behind the frictional one, a short move), such rows
+        accumulate until no ``t_f`` is feasible (58 on a four-mass chain whose
+        LP without them is feasible at every ``t_f`` tried).  Here every
+        breakaway row becomes the row ``v_k >= eps + speed`` (the body does not
+        stop at ``k``, so it need not break loose there), and so does every
+        later breakaway cut.  That too removes inputs, but accumulates towards
+        a motion that never sticks, which exists wherever the LP of Eq. (10)
+        has room above its floor.
+
+        Returns
+        -------
+        int
+            The breakaway rows turned into sliding rows.
+        """
+        cuts = self.cuts.get(N)
+        if cuts is None:
+            return 0
+        moved = len(cuts.breakaway)
+        cuts.sliding.update(cuts.breakaway)
+        cuts.breakaway.clear()
+        cuts.sliding_speed = float(speed)
+        self._cut_terms.clear()
+        return moved
 
     def bound_scale(self, b):
         """``r = max |c_i D_i|`` of state bound ``b``: its rows are divided by it."""
@@ -317,11 +353,12 @@ class RestToRestLP:
         input_coef, bound : ndarray, shape (m,)
         keys : list of tuple
             With ``keys=True``: what each row is, ``('velocity', k, fraction)``,
-            ``('breakaway', k)`` or ``('bound', b, k, fraction, side)``.
+            ``('breakaway', k)``, ``('sliding', k)`` or ``('bound', b, k, fraction, side)``.
         """
         cuts = self.cuts.get(N) or CutSet(0)
         # kept for the last few final times: each LP reads them up to three times
-        key = (float(tf), int(N), len(cuts.velocity), len(cuts.breakaway), len(cuts.bounds))
+        key = (float(tf), int(N), len(cuts.velocity), len(cuts.breakaway), len(cuts.bounds),
+               len(cuts.sliding))
         hit = self._cut_terms.get(key)
         if hit is None:
             hit = self._cut_terms_at(tf, N)
@@ -347,6 +384,11 @@ class RestToRestLP:
             terms.append((k, plant.A[vel] * D / (plant.input_gain * s), 1.0,
                           self.breakaway_force / s))
             names.append(("breakaway", k))
+        unit = np.zeros(plant.nstates)
+        unit[vel] = 1.0
+        for k in sorted(cuts.sliding):  # v_k >= eps + speed
+            terms.append((k, unit, 0.0, (floor + cuts.sliding_speed) / Dv))
+            names.append(("sliding", k))
         self._bound_terms(tf, N, sorted(cuts.bounds), terms, names)
         return self._stack_terms(terms) + (names,)
 
@@ -646,6 +688,7 @@ class RestToRestLP:
         SolverError
             The solver failed (numerical trouble).
         """
+        self.solve_count += 1
         solver = self.solver if solver is None else solver
         if solver == "auto":
             sol = self._solve_condensed(tf, N, exact, derivative, time_limit)

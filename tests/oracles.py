@@ -301,7 +301,7 @@ def classify(case):
                                          umax=case.umax, friction=case.friction,
                                          positive=case.positive, num_samples=case.num_samples,
                                          desensitize=case.desensitize)
-        except (cf.InfeasibleError, cf.SolverError) as err:
+        except (cf.InfeasibleError, cf.SolverError, cf.VerificationError) as err:
             return "refused", str(err), None
         except Exception as err:  # noqa: BLE001 - any other exception is a crash
             return "crash", f"{type(err).__name__}: {err}", None

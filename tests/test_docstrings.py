@@ -9,7 +9,7 @@ import ctrlfric as cf
 
 PUBLIC = [n for n in cf.__all__ if not inspect.ismodule(getattr(cf, n))]
 EXCEPTIONS = {"ModelError", "NonCollocatedError", "InfeasibleError", "SolverError",
-              "VerificationWarning"}
+              "VerificationError", "VerificationWarning"}
 #: aliases are described under the name they alias
 ALIASES = {"x0", "xf"}
 

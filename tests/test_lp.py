@@ -113,3 +113,35 @@ def test_near_steps_are_discretised_exactly_from_the_last_one():
         E = expm(M)
         np.testing.assert_allclose(Ad, E[:n, :n], rtol=0, atol=1e-13 * np.abs(E).max())
         np.testing.assert_allclose(Bd, E[:n, n], rtol=0, atol=1e-13 * np.abs(E[:n, n]).max())
+
+
+@pytest.mark.parametrize("solver", ["auto", "highs"])  # condensed and banded rows, vertices
+def test_keep_sliding_turns_breakaway_rows_into_a_speed_the_body_keeps(solver):
+    # one body (unit mass, Coulomb 0.5, positive inputs) moved by 1 in 3 s on 30 samples:
+    # its velocity at the samples, from the test's own recursion v_{k+1} = v_k + dt (u_k - fc)
+    coulomb, N, tf = 0.5, 30, 3.0
+    dt = tf / N
+    lp = RestToRestLP(cf.plant.frictional_plant(cf.mass_spring_chain([1.0], [])), [0, 0],
+                      [1, 0], 0.0, 2.0, coulomb=coulomb, static=0.6, time_scale=3.0,
+                      velocity_epsilon=1e-6, breakaway_margin=1e-6, solver=solver)
+
+    def velocity(sol):
+        return np.r_[0.0, np.cumsum(dt * (sol.inputs - coulomb))]
+
+    v = velocity(lp.solve(tf, N, exact=True))
+    k, speed = N // 3, 0.5  # a cruise a little faster than the free vertex's, at t = 1 s
+    assert v[k] < speed and v[k + 1] < speed  # so the rows have something to change
+    lp.add_cuts(N, dt, breakaway=[k])
+    assert lp.solve(tf, N, exact=True).inputs[k] >= 0.6  # u_k >= f_s: a push at k
+    assert lp.keep_sliding(N, speed) == 1  # the next solve drops that row
+    cuts = lp.cuts[N]
+    assert cuts.breakaway == set() and cuts.sliding == {k}
+    lp.add_cuts(N, dt, breakaway=[k + 1])  # later breakaway cuts become sliding rows too
+    assert cuts.breakaway == set() and cuts.sliding == {k, k + 1}
+    sol = lp.solve(tf, N, exact=True)
+    v = velocity(sol)
+    assert v[k] >= (lp.velocity_floor + speed) * (1 - 1e-9)
+    assert v[k + 1] >= (lp.velocity_floor + speed) * (1 - 1e-9)
+    # and it still arrives at rest at 1 (x_N from the same recursion)
+    position = np.sum(dt * v[:-1] + 0.5 * dt ** 2 * (sol.inputs - coulomb))
+    assert abs(position - 1.0) < 1e-9 and abs(v[-1]) < 1e-9

@@ -176,7 +176,7 @@ def test_a_hold_of_many_fast_periods_is_refused_not_simulated_for_hours():
                                actuated=1)
     fr = cf.Friction(static=1.4538686755861963, coulomb=1.0)
     with pytest.warns(cf.SamplingWarning):
-        with pytest.raises(cf.CtrlfricError, match=r"cannot be verified.*1\.7\d?e\+10 sub-"
+        with pytest.raises(cf.VerificationError, match=r"cannot be verified.*1\.7\d?e\+10 sub-"
                                                    r".*num_samples >="):
             cf.design_rest_to_rest(sys, cf.rigid_translation(sys, 138988659317.05753),
                                    umax=1.7446424107034355, friction=fr, positive=True,

@@ -133,3 +133,25 @@ def test_an_almost_feasible_interior_point_answer_is_solved_again_as_a_vertex():
     assert res.success, res.message
     assert "HiGHS" in res.solver_status
     assert check_success(case, res) == []
+
+
+def test_a_stick_slip_chain_whose_breakaway_rows_pile_up_is_solved():
+    # a 0.1 mm push of a 2.9 kg body with positive inputs, a 77 kg body behind it: the body
+    # sticks and restarts at sample after sample, and the breakaway rows (force >= f_s at
+    # each restart) piled up to 58 until the exact LP missed every t_f up to 13 s; the
+    # property suite's reference LP is feasible at 3.8 s.  Kept sliding there instead
+    case = Case(masses=[76.53621344886909, 2.8651049523583594, 0.4499352225136763,
+                        0.4499352225136763],
+                springs=[2441.116507925384, 308511.54225353844, 37897.99904248786],
+                dampers=[0.1256122456524609, 1.146890749882262, 1.0000000690775552],
+                actuated=1, distance=0.00010571997257204407, umax=28.339282403683946,
+                static=1.4169641201841976, coulomb=1.0, positive=True, desensitize=None,
+                num_samples=209)
+    sys = case.sys()
+    res = cf.design_rest_to_rest(sys, cf.rigid_translation(sys, case.distance),
+                                 umax=case.umax, friction=case.friction, positive=True,
+                                 num_samples=case.num_samples)
+    assert res.success
+    # the oracle's own ZOH propagation, input bounds, velocity between samples and its
+    # solve_ivp stick-slip simulation
+    assert check_success(case, res) == []
