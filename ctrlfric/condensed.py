@@ -656,8 +656,8 @@ def _load(A, const, lower, upper, c, lb, ub, tol, time_limit):
 
 
 def _pass_model(h, A, row_lower, row_upper, c, lb, ub):
-    """Hand HiGHS the LP as arrays (a third of a millisecond at N = 400; filling a
-    ``HighsLp`` field by field costs 1.4 ms, a tenth of a warm solve)."""
+    """Hand HiGHS the LP as arrays: 0.35 ms at N = 400, where filling a ``HighsLp``
+    field by field costs 1.4 ms (that is the fallback)."""
     import highspy
 
     rowwise = highspy.MatrixFormat.kRowwise

@@ -527,8 +527,8 @@ def _result(manoeuvre, augmentation, lp, search, settings, started, lp_solves, c
                                     constraints=constraints)
     except CtrlfricError as err:  # the stick-slip simulation would be too long
         hint = _sampling_hint(manoeuvre.plant, search.tf, N)
-        raise VerificationError(f"the design at t_f = {search.tf:.6g} s cannot be verified: {err}"
-                        + (f"; {hint}" if hint else "")) from None
+        raise VerificationError(f"the design at t_f = {search.tf:.6g} s cannot be verified: "
+                                f"{err}" + (f"; {hint}" if hint else "")) from None
     certified = objective == "time" and bool(
         search.tf - search.lower <= 1.01 * settings.tf_rtol * search.tf)
     return DesignResult(
@@ -601,8 +601,8 @@ def _search(lp, manoeuvre, settings, started, callables=()):
         try:
             return _with_cuts(lp, N, stuck_tolerance, lp_first, lp_again, budget)
         except InfeasibleError as err:
-            used = lp.solve_count
-            if not getattr(lp.cuts.get(N), "breakaway", None) or used >= budget:
+            used, cuts = lp.solve_count, lp.cuts.get(N)
+            if cuts is None or not cuts.breakaway or used >= budget:
                 raise
             moved = lp.keep_sliding(N, SLIDING_SPEED * stuck_tolerance)
             early_rounds.clear()

@@ -318,10 +318,31 @@ class RestToRestLP:
         a motion that never sticks, which exists wherever the LP of Eq. (10)
         has room above its floor.
 
+        Parameters
+        ----------
+        N : int
+            Sample count whose cuts change.
+        speed : float
+            Speed above the floor ``eps`` that the body keeps at those samples
+            (physical units; the design uses two stuck tolerances).
+
         Returns
         -------
         int
             The breakaway rows turned into sliding rows.
+
+        Examples
+        --------
+        >>> import ctrlfric as cf
+        >>> plant = cf.plant.frictional_plant(cf.mass_spring_chain([1.0], []))
+        >>> lp = RestToRestLP(plant, [0, 0], [1, 0], 0.0, 2.0, coulomb=0.5, static=0.6,
+        ...                   time_scale=3.0, velocity_epsilon=1e-6, breakaway_margin=1e-6)
+        >>> lp.add_cuts(30, 0.1, breakaway=[10])
+        >>> lp.keep_sliding(30, 0.5), lp.cuts[30].breakaway, lp.cuts[30].sliding
+        (1, set(), {10})
+        >>> sol = lp.solve(3.0, 30, exact=True)  # the body keeps 0.5 at t_10 = 1 s
+        >>> bool(sol.states[1, 10] >= 0.5)
+        True
         """
         cuts = self.cuts.get(N)
         if cuts is None:
