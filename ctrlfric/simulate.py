@@ -15,7 +15,11 @@ stuck body's force reaching ``f_s``) are located by a sign test on sub-steps of
 at most a sixteenth of the shortest natural period, then by Brent's method to
 machine precision.  ``method='ivp'`` integrates the same hybrid model with
 :func:`scipy.integrate.solve_ivp` (DOP853 with event functions) as an
-independent check.  No smoothing (``tanh``) is used.
+independent check.  No smoothing (``tanh``) is used.  Where modes end as
+soon as they start, again and again (a body at rest with a force of ``f_s``
+to within rounding, as when ``f_s = f_c``), one sub-step is taken without
+events: sliding in the sense of the force where the body keeps moving that
+way over it, stuck otherwise.
 """
 
 from dataclasses import dataclass
@@ -38,9 +42,11 @@ __all__ = ["simulate_friction", "FrictionResponseData", "STUCK", "SLIDING_POSITI
 STUCK, SLIDING_POSITIVE, SLIDING_NEGATIVE = 0, 1, -1
 #: a mode that ends within this fraction of a sub-step (or of its grid interval, if
 #: shorter) is a rounding step: ZENO_RUN of them in a row (or three that end at once) are
-#: the stick-slip boundary, held stuck a sub-step
+#: the stick-slip boundary, crossed by one sub-step without events (_boundary_step)
 ZENO_FRACTION = 1e-9
 ZENO_RUN = 20
+#: there, a force within this fraction of f_s is on the boundary: a slide is tried
+BOUNDARY_RTOL = 1e-9
 
 
 class FrictionResponseData(ct.TimeResponseData):
@@ -278,7 +284,38 @@ class _IvpFlow:
             start = float(tx)
         if end is not None and end > 0:
             return end, sol.y_events[0][0], ts, xs
+        if end is not None:  # the mode ends where it starts (it had been taken for no event,
+            # the whole state frozen for the rest of the interval: 14 ms on a random chain)
+            return 0.0, np.asarray(x, dtype=float), [], []
         return None, sol.y[:, -1], ts, xs
+
+
+def _boundary_step(modes, flow, x, u, duration, substep):
+    """One sub-step from zero velocity where mode switches end at once (``(mode, advance)``).
+
+    The body is on the stick-slip boundary: the force on it is ``f_s`` to
+    within rounding.  Where it is at least ``(1 - BOUNDARY_RTOL) f_s``, a slide
+    in its sense is tried: integrated over the sub-step without event
+    detection, it is kept when the body keeps moving that way (its velocity
+    positive at the end and nowhere below ``-1e-12`` of its largest, as when
+    the force goes on rising).  Otherwise the body is held stuck.  With
+    ``f_s = f_c`` a breakaway force barely above ``f_s`` accelerates the body
+    by rounding-sized amounts: ``method='ivp'`` saw its velocity cross zero
+    again at once, or stick and break away again at once, and held it stuck a
+    sub-step where the exact flow slides on, a final position 4e-3 L off the
+    exact simulation on a random chain.
+    """
+    vel = modes.vel
+    x = np.array(x, dtype=float)
+    x[vel] = 0.0
+    force = modes.applied(x, u)
+    if force != 0 and abs(force) >= (1 - BOUNDARY_RTOL) * modes.fs:
+        mode = SLIDING_POSITIVE if force > 0 else SLIDING_NEGATIVE
+        step = flow.advance(mode, x, u, duration, substep, detect=False)
+        v = mode * np.array([s[vel] for s in step[3]])
+        if v.size and v[-1] > 0 and v.min() >= -1e-12 * v.max():
+            return mode, step
+    return STUCK, flow.advance(STUCK, x, u, duration, substep, detect=False)
 
 
 def _input_grid(time, inputs):
@@ -401,18 +438,16 @@ def simulate_friction(sys, time, inputs, friction=None, initial_state=0, *, x0=N
         zero_run = tiny_run = 0
         while remaining > 0:
             # a mode switch that ends at once, again and again, is the boundary between
-            # stick and slip: hold the body stuck for one sub-step (no Zeno chatter; with
-            # method='ivp' the modes were seen to last 8e-15 s each, stick, breakaway,
-            # stick, ..., 1e12 of them to the end of the interval; a few such steps do
-            # occur where the body grazes the boundary and goes on)
+            # stick and slip: one sub-step in the mode the force balance picks there (no
+            # Zeno chatter; with method='ivp' the modes were seen to last 8e-15 s each,
+            # stick, breakaway, stick, ..., 1e12 of them to the end of the interval; a few
+            # such steps do occur where the body grazes the boundary and goes on)
             forced = zero_run >= 3 or tiny_run >= ZENO_RUN
             if forced:
-                mode = STUCK
-                x = np.array(x, dtype=float)
-                x[vel] = 0.0
-            tau, x, ts, xs = flow.advance(mode, x, uk,
-                                          min(remaining, substep) if forced else remaining,
-                                          substep, detect=not forced)
+                mode, (tau, x, ts, xs) = _boundary_step(modes, flow, x, uk,
+                                                        min(remaining, substep), substep)
+            else:
+                tau, x, ts, xs = flow.advance(mode, x, uk, remaining, substep)
             if forced:
                 zero_run = tiny_run = 0
                 times.extend(tk + np.asarray(ts))
@@ -423,7 +458,8 @@ def simulate_friction(sys, time, inputs, friction=None, initial_state=0, *, x0=N
                 tk, remaining = tk + step, remaining - step
                 if remaining <= 1e-14 * (t[-1] - t[0]):
                     break
-                mode = modes.after_zero_velocity(x, uk)
+                if mode == STUCK:
+                    mode = modes.after_zero_velocity(x, uk)
                 continue
             times.extend(tk + np.asarray(ts))
             states.extend(xs)

@@ -190,3 +190,27 @@ def test_a_hold_of_many_fast_periods_is_refused_not_simulated_for_hours():
         cf.simulate_friction(ex.sys, res.time, res.inputs_equivalent, ex.friction)
         with pytest.raises(cf.CtrlfricError, match="simulate.max_substeps"):
             cf.simulate_friction(ex.sys, [0.0, 100.0], [200.0], ex.friction)
+
+
+def test_both_simulators_slide_on_where_the_force_sits_on_the_static_friction():
+    # f_s = f_c on a random four-mass chain (property suite, seed 3), the verified design's
+    # input: after a breakaway the force exceeds f_s by rounding, so the body accelerates by
+    # 1e-16 and its velocity crosses zero again at once.  method='ivp' held it stuck for a
+    # sub-step where it slides on, and took a mode that ended where it started for a mode
+    # without an end, freezing the whole state for 14 ms: its final position came out
+    # 4.1e-3 L off the exact flow's, and the oracle called the design a false success
+    sys = cf.mass_spring_chain([167.0179533368835, 1.0, 19.629455351897757, 23.557089850881496],
+                               [184.06119283899523, 3687.3223190860363, 139.55871657905138],
+                               [1.0, 0.12641357463321187, 1.9650239096933906], actuated=2)
+    fr = cf.Friction(static=0.012156103102221812, coulomb=0.012156103102221812)
+    data = np.load(__file__.replace("test_simulate.py", "data/boundary_slide.npz"))
+    exact = cf.simulate_friction(sys, data["t"], data["u"], fr)
+    ivp = cf.simulate_friction(sys, data["t"], data["u"], fr, method="ivp")
+    L = 0.0005589288537392043  # the move
+    assert np.max(np.abs(ivp.final_state[:4] - exact.final_state[:4])) < 1e-9 * L
+    # the exact flow's sticks and breakaways, at the same times (ivp adds instant pairs and
+    # 'reversal' steps where it chatters on the boundary before crossing it)
+    n = len(exact.events)
+    steps = [(t, k) for t, k in ivp.events if k != "reversal"][:n]
+    assert [k for _, k in exact.events] == [k for _, k in steps]
+    assert np.allclose([t for t, _ in exact.events], [t for t, _ in steps], rtol=0, atol=1e-9)
