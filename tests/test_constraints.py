@@ -11,7 +11,6 @@ from oracles import Case, chain_matrices, check_success, propagate, reference_fe
 from test_property import cases
 
 import ctrlfric as cf
-from ctrlfric.intersample import fastest_period
 
 EX = cf.paper.two_mass_example()
 
@@ -310,11 +309,10 @@ def test_random_chains_with_friction_keep_a_slew_rate_on_the_applied_input(case,
     assume(case.friction is not None and case.desensitize is None and len(case.masses) > 1)
     case = _sticking(case, scale)
     sys, target, kw, free = _free_design(case)
-    # sampled well enough for the input to shape every mode (else the design warns): on
-    # grids 3 times that interval, with f_s = f_c, the solve_ivp integrator was seen to
-    # stick again at a breakaway (stick, breakaway, stick at one time, held a sub-step by
-    # its Zeno guard) that the exact one slides through, 9e-6 to 1.4e-5 L apart at the end
-    assume(free.dt <= 0.5 * fastest_period(chain_matrices(case)[0]))
+    # grids that do not resolve the fastest mode are kept (the design warns): there, with
+    # f_s = f_c, the solve_ivp integrator used to stick again at a breakaway that the exact
+    # flow slides through, 9e-6 to 1.4e-5 L apart at the end (simulate._boundary_step now
+    # crosses that boundary as the exact flow does; 80 examples pass)
     slew = factor * np.abs(np.diff(free.inputs_equivalent)).max()
     try:
         res = cf.design_rest_to_rest(sys, target, constraints=[cf.SlewRate(slew)], **kw)
