@@ -442,25 +442,21 @@ def simulate_friction(sys, time, inputs, friction=None, initial_state=0, *, x0=N
             # Zeno chatter; with method='ivp' the modes were seen to last 8e-15 s each,
             # stick, breakaway, stick, ..., 1e12 of them to the end of the interval; a few
             # such steps do occur where the body grazes the boundary and goes on)
-            forced = zero_run >= 3 or tiny_run >= ZENO_RUN
-            if forced:
-                mode, (tau, x, ts, xs) = _boundary_step(modes, flow, x, uk,
-                                                        min(remaining, substep), substep)
-            else:
-                tau, x, ts, xs = flow.advance(mode, x, uk, remaining, substep)
-            if forced:
+            if zero_run >= 3 or tiny_run >= ZENO_RUN:
+                step = min(remaining, substep)
+                mode, (_, x, ts, xs) = _boundary_step(modes, flow, x, uk, step, substep)
                 zero_run = tiny_run = 0
                 times.extend(tk + np.asarray(ts))
                 states.extend(xs)
                 inputs_out.extend([uk] * len(ts))
                 trace.extend([mode] * len(ts))
-                step = min(remaining, substep)
                 tk, remaining = tk + step, remaining - step
                 if remaining <= 1e-14 * (t[-1] - t[0]):
                     break
                 if mode == STUCK:
                     mode = modes.after_zero_velocity(x, uk)
                 continue
+            tau, x, ts, xs = flow.advance(mode, x, uk, remaining, substep)
             times.extend(tk + np.asarray(ts))
             states.extend(xs)
             inputs_out.extend([uk] * len(ts))
