@@ -426,6 +426,13 @@ def simulate_friction(sys, time, inputs, friction=None, initial_state=0, *, x0=N
     else:
         mode = modes.after_zero_velocity(x, u[0])
     times, states, trace, inputs_out, events = [t[0]], [x.copy()], [mode], [u[0]], []
+
+    def record(start, ts, xs, mode, uk):  # the sub-step points of one advance
+        times.extend(start + np.asarray(ts))
+        states.extend(xs)
+        inputs_out.extend([uk] * len(ts))
+        trace.extend([mode] * len(ts))
+
     for k in range(u.size):
         tk, uk = t[k], u[k]
         if mode == STUCK and modes.monitor(STUCK, x, uk) < 0:
@@ -446,10 +453,7 @@ def simulate_friction(sys, time, inputs, friction=None, initial_state=0, *, x0=N
                 step = min(remaining, substep)
                 mode, (_, x, ts, xs) = _boundary_step(modes, flow, x, uk, step, substep)
                 zero_run = tiny_run = 0
-                times.extend(tk + np.asarray(ts))
-                states.extend(xs)
-                inputs_out.extend([uk] * len(ts))
-                trace.extend([mode] * len(ts))
+                record(tk, ts, xs, mode, uk)
                 tk, remaining = tk + step, remaining - step
                 if remaining <= 1e-14 * (t[-1] - t[0]):
                     break
@@ -457,10 +461,7 @@ def simulate_friction(sys, time, inputs, friction=None, initial_state=0, *, x0=N
                     mode = modes.after_zero_velocity(x, uk)
                 continue
             tau, x, ts, xs = flow.advance(mode, x, uk, remaining, substep)
-            times.extend(tk + np.asarray(ts))
-            states.extend(xs)
-            inputs_out.extend([uk] * len(ts))
-            trace.extend([mode] * len(ts))
+            record(tk, ts, xs, mode, uk)
             if tau is None:
                 break
             x = np.array(x, dtype=float)
