@@ -7,38 +7,49 @@ Applications and Methods, 2004).
 
 from importlib.metadata import version as _version
 
-from . import config, paper, plant, plots
+from . import _moved, config, plots
 from .baseline import rigid_body_pulse
-from .batch import design_sweep, sweep_grid
-from .chain import MassSpringChain, mass_spring_chain
-from .compare import PulseComparison, compare_pulse_designs
-from .constraints import SlewRate, StateBound, deflection_limit, velocity_limit
+from .config import reset_defaults, set_defaults
 from .design import design_fixed_time, design_rest_to_rest, rigid_translation
-from .energy import residual_energy
-from .equivalent import equivalent_control, stuck_intervals
 from .exceptions import (
-                         CtrlfricError,
-                         InfeasibleError,
-                         ModelError,
-                         NonCollocatedError,
-                         SamplingWarning,
-                         SolverError,
-                         VerificationError,
-                         VerificationWarning,
+    CtrlfricError,
+    InfeasibleError,
+    ModelError,
+    NonCollocatedError,
+    SamplingWarning,
+    SolverError,
+    VerificationError,
+    VerificationWarning,
 )
-from .friction import Friction
-from .manoeuvre import Manoeuvre
-from .plots import residual_energy_plot
+from .model import plant
+from .model.chain import MassSpringChain, mass_spring_chain
+from .model.constraints import SlewRate, StateBound, deflection_limit, velocity_limit
+from .model.equivalent import equivalent_control, stuck_intervals
+from .model.friction import Friction
+from .model.manoeuvre import Manoeuvre
+from .model.robust import RangeRobustness
+from .model.sensitivity import SensitivityModel, augment_sensitivity
+from .plots import (
+    design_plot,
+    energy_sweep_plot,
+    pulse_comparison_plot,
+    pulse_sequence_plot,
+    refined_plot,
+    switching_map_plot,
+    tradeoff_plot,
+)
 from .pulses import PulseSequence
 from .quantize import QuantizedInput
 from .refine import RefinedDesign, refine
 from .result import DesignResult
-from .robust import RangeRobustness
-from .sensitivity import SensitivityModel, augment_sensitivity
-from .simulate import FrictionResponseData, simulate_friction
-from .sweep import residual_energy_sweep
-from .switching import SwitchingMap, classify_region, switching_map
-from .tradeoff import RobustTradeoff, robust_tradeoff
+from .simulation.energy import residual_energy
+from .simulation.simulate import FrictionResponseData, friction_response, simulate_friction
+from .studies import paper
+from .studies.batch import design_sweep, sweep_grid
+from .studies.compare import PulseComparison, compare_pulse_designs
+from .studies.sweep import residual_energy_plot, residual_energy_sweep
+from .studies.switching import SwitchingMap, classify_region, switching_map
+from .studies.tradeoff import RobustTradeoff, robust_tradeoff
 
 __version__ = _version("ctrlfric")
 
@@ -47,14 +58,25 @@ __all__ = [
     "design_rest_to_rest", "rigid_translation", "DesignResult", "Manoeuvre",
     "design_fixed_time", "StateBound", "SlewRate", "deflection_limit", "velocity_limit",
     "equivalent_control", "stuck_intervals",
-    "simulate_friction", "FrictionResponseData", "residual_energy",
+    "friction_response", "simulate_friction", "FrictionResponseData", "residual_energy",
+    "set_defaults", "reset_defaults",
     "PulseSequence", "QuantizedInput", "rigid_body_pulse", "refine", "RefinedDesign",
     "compare_pulse_designs", "PulseComparison", "switching_map", "SwitchingMap",
     "classify_region", "augment_sensitivity", "SensitivityModel",
     "residual_energy_sweep", "residual_energy_plot", "RangeRobustness",
+    "design_plot", "pulse_sequence_plot", "refined_plot", "switching_map_plot",
+    "pulse_comparison_plot", "tradeoff_plot", "energy_sweep_plot",
     "design_sweep", "sweep_grid",
     "robust_tradeoff", "RobustTradeoff",
     "CtrlfricError", "ModelError", "NonCollocatedError", "InfeasibleError", "SolverError",
     "VerificationError", "VerificationWarning", "SamplingWarning",
     "config", "paper", "plant", "plots",
 ]
+
+_moved.install()
+
+
+def __getattr__(name):
+    """The modules of ctrlfric 0.1's flat layout (``cf.lp``, ``cf.verify`` ...), for one
+    release: each names its new place in a :class:`DeprecationWarning`."""
+    return _moved.moved_attribute(name)

@@ -4,12 +4,12 @@ import numpy as np
 
 from .exceptions import CtrlfricError
 from .pulses import PulseSequence
-from .validation import finite_scalar
+from .validation import finite_scalar, renamed_keyword, required
 
 __all__ = ["rigid_body_pulse"]
 
 
-def rigid_body_pulse(distance, mass, coulomb, force):
+def rigid_body_pulse(distance, mass, friction=None, umax=None, *, coulomb=None, force=None):
     """Single pulse that moves a rigid body by ``distance`` against friction (Eq. 26).
 
     The body (total mass ``M``) is pushed with ``f_p`` for
@@ -26,10 +26,13 @@ def rigid_body_pulse(distance, mass, coulomb, force):
         Move ``d`` in m (positive; a negative move gives a negative pulse).
     mass : float
         Total mass ``M = m_1 + ... + m_n`` in kg.
-    coulomb : float
-        Coulomb friction ``f_c`` in N (positive).
-    force : float
+    friction : Friction or float
+        The friction on the body; only its Coulomb part ``f_c`` enters Eq. (26)
+        (a number is taken as ``f_c`` in N, positive).
+    umax : float
         Pulse force ``f_p`` in N, larger than ``f_c``.
+    coulomb, force : float, optional
+        The old names of ``friction`` and ``umax`` (deprecated).
 
     Returns
     -------
@@ -40,19 +43,24 @@ def rigid_body_pulse(distance, mass, coulomb, force):
     Raises
     ------
     CtrlfricError
-        Nonpositive mass or friction, ``force <= coulomb``, zero distance.
+        Nonpositive mass or friction, ``umax <= f_c``, zero distance.
 
     Examples
     --------
     >>> import ctrlfric as cf
-    >>> p = cf.rigid_body_pulse(0.001, 180.0, 111.0, 500.0)
+    >>> p = cf.rigid_body_pulse(0.001, 180.0, cf.Friction(137.0, 111.0), umax=500.0)
     >>> round(float(p.durations[0]), 6), round(p.tf, 6)
     (0.014334, 0.064565)
     """
     d = finite_scalar(distance, "distance")
     M = finite_scalar(mass, "mass", positive=True)
-    fc = finite_scalar(coulomb, "coulomb", positive=True)
-    fp = finite_scalar(force, "force", positive=True)
+    friction = required(renamed_keyword(friction, coulomb, "friction", "coulomb",
+                                        "rigid_body_pulse"), "friction", "rigid_body_pulse")
+    umax = required(renamed_keyword(umax, force, "umax", "force", "rigid_body_pulse"), "umax",
+                    "rigid_body_pulse")
+    fc = finite_scalar(getattr(friction, "coulomb", friction), "friction (Coulomb)",
+                       positive=True)
+    fp = finite_scalar(umax, "umax", positive=True)
     if d == 0:
         raise CtrlfricError("distance must be nonzero")
     if fp <= fc:

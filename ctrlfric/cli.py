@@ -15,15 +15,15 @@ import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
 
+from ._lp.backends import SOLVERS
 from .baseline import rigid_body_pulse
-from .chain import MassSpringChain
 from .design import design_rest_to_rest, rigid_translation
 from .exceptions import CtrlfricError, InfeasibleError, SolverError
-from .friction import Friction
-from .lpsolvers import SOLVERS
-from .paper import FIGURE_DESIGNS, two_mass_example
-from .progress import progress_bar
-from .switching import switching_map
+from .io.progress import progress_bar
+from .model.chain import MassSpringChain
+from .model.friction import Friction
+from .studies.paper import FIGURE_DESIGNS, two_mass_example
+from .studies.switching import switching_map
 
 __all__ = ["main"]
 
@@ -330,7 +330,7 @@ def _design(args, out):
 
 
 def _baseline(args, out):
-    p = rigid_body_pulse(args.distance, sum(args.masses), args.coulomb, args.umax)
+    p = rigid_body_pulse(args.distance, sum(args.masses), args.coulomb, umax=args.umax)
     if args.json:
         out.write(json.dumps({"pulse_width": float(p.durations[0]), "stop_time": p.tf,
                               "force": float(p.amplitudes[0]), "distance": args.distance,

@@ -13,14 +13,19 @@ Examples
 >>> with cf.config.use(**{'design.num_samples': 100}):
 ...     cf.config.defaults['design.num_samples']
 100
+
+As in python-control, :func:`set_defaults` sets the defaults of one context
+(``cf.set_defaults('design', num_samples=200)``); an unknown key is refused,
+also when it is assigned into :data:`defaults` directly.
 """
 
 import contextlib
 import contextvars
+import difflib
 
 from .exceptions import CtrlfricError
 
-__all__ = ["defaults", "reset_defaults", "use"]
+__all__ = ["defaults", "reset_defaults", "set_defaults", "use"]
 
 _BUILTIN = {
     # LP design
@@ -58,8 +63,32 @@ _BUILTIN = {
 _overrides = contextvars.ContextVar("ctrlfric_config_overrides", default=None)
 
 
+def _check_keys(names):
+    """Refuse names that are not ctrlfric defaults, with the close matches."""
+    unknown = sorted(set(names) - set(_BUILTIN))
+    if unknown:
+        hints = {n: difflib.get_close_matches(n, _BUILTIN, n=1) for n in unknown}
+        said = ", ".join(f"{n!r}" + (f" (did you mean {h[0]!r}?)" if h else "")
+                         for n, h in hints.items())
+        raise CtrlfricError(f"unknown ctrlfric default(s) {said}; known keys are "
+                            f"{sorted(_BUILTIN)}")
+
+
 class _Defaults(dict):
-    """The defaults dictionary; :func:`use` overrides show through in their context only."""
+    """The defaults dictionary; :func:`use` overrides show through in their context only.
+
+    Only the built-in keys can be set: a misspelt key raises instead of being added
+    unused.
+    """
+
+    def __setitem__(self, name, value):
+        _check_keys([name])
+        super().__setitem__(name, value)
+
+    def update(self, *args, **kwargs):
+        values = dict(*args, **kwargs)
+        _check_keys(values)
+        super().update(values)
 
     def __getitem__(self, name):
         over = _overrides.get()
@@ -77,6 +106,10 @@ defaults = _Defaults(_BUILTIN)
 def reset_defaults():
     """Restore every ctrlfric default to its built-in value.
 
+    Returns
+    -------
+    None
+
     Examples
     --------
     >>> import ctrlfric as cf
@@ -87,6 +120,46 @@ def reset_defaults():
     """
     dict.clear(defaults)
     dict.update(defaults, _BUILTIN)
+
+
+def set_defaults(context, **keywords):
+    """Set the defaults of one context (python-control's ``set_defaults``).
+
+    Parameters
+    ----------
+    context : str
+        The part of the key before the dot: ``'design'``, ``'equivalent'``,
+        ``'refine'``, ``'simulate'`` or ``'verify'``.
+    **keywords
+        The rest of each key with its new value (``num_samples=200`` sets
+        ``'design.num_samples'``).
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    CtrlfricError
+        An unknown context or key (nothing is set then).
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> cf.set_defaults('design', num_samples=200, tf_rtol=1e-6)
+    >>> cf.config.defaults['design.num_samples']
+    200
+    >>> try:
+    ...     cf.set_defaults('design', num_sample=5)
+    ... except cf.CtrlfricError as err:
+    ...     print(str(err).split(';')[0])
+    unknown ctrlfric default(s) 'design.num_sample' (did you mean 'design.num_samples'?)
+    >>> cf.config.reset_defaults()
+    """
+    contexts = sorted({key.split(".")[0] for key in _BUILTIN})
+    if not isinstance(context, str) or context not in contexts:
+        raise CtrlfricError(f"unknown defaults context {context!r}; choose one of {contexts}")
+    defaults.update({f"{context}.{name}": value for name, value in keywords.items()})
 
 
 @contextlib.contextmanager
@@ -112,11 +185,7 @@ def use(**overrides):
     >>> cf.config.defaults['design.solver']
     'auto'
     """
-    unknown = set(overrides) - set(_BUILTIN)
-    if unknown:
-
-        raise CtrlfricError(f"unknown ctrlfric default(s) {sorted(unknown)}; "
-                            f"known keys are {sorted(_BUILTIN)}")
+    _check_keys(overrides)
     merged = dict(_overrides.get() or {})
     merged.update(overrides)
     token = _overrides.set(merged)

@@ -2,11 +2,11 @@
 
 The orchestration of one design; each step has its own module:
 
-manoeuvre (:mod:`ctrlfric.manoeuvre`) -> augmentation
-(:mod:`ctrlfric.augmentation`) -> LP (:mod:`ctrlfric.lp`) -> minimum-time
-search with intersample cuts (:mod:`ctrlfric.search`,
-:mod:`ctrlfric.intersample`) -> equivalent input (:mod:`ctrlfric.equivalent`)
--> verification (:mod:`ctrlfric.verify`) -> :class:`~ctrlfric.DesignResult`.
+manoeuvre (:mod:`ctrlfric.model.manoeuvre`) -> augmentation
+(:mod:`ctrlfric.model.augmentation`) -> LP (:mod:`ctrlfric._lp.sampled`) -> minimum-time
+search with intersample cuts (:mod:`ctrlfric._lp.search`,
+:mod:`ctrlfric._lp.cuts`) -> equivalent input (:mod:`ctrlfric.model.equivalent`)
+-> verification (:mod:`ctrlfric.simulation.verify`) -> :class:`~ctrlfric.DesignResult`.
 """
 
 import time as _time
@@ -15,11 +15,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .augmentation import augmentation_for
+from ._lp.backends import SOLVERS
+from ._lp.convex import OBJECTIVES, convex_minimum_time, solve_convex
+from ._lp.cuts import find_bound_cuts, find_cuts
+from ._lp.sampled import RestToRestLP
+from ._lp.search import MinimumTimeSearch, minimum_time
 from .config import get
-from .constraints import SlewRate, StateBound, split_constraints
-from .convex import OBJECTIVES, convex_minimum_time, solve_convex
-from .equivalent import equivalent_control, stuck_intervals
 from .exceptions import (
     CtrlfricError,
     InfeasibleError,
@@ -27,20 +28,14 @@ from .exceptions import (
     SolverError,
     VerificationError,
 )
-from .intersample import (
-    IntersampleGrid,
-    fastest_period,
-    find_bound_cuts,
-    find_cuts,
-    points_per_interval,
-)
-from .lp import RestToRestLP
-from .lpsolvers import SOLVERS
-from .manoeuvre import Manoeuvre, rigid_translation
+from .model.augmentation import augmentation_for
+from .model.constraints import SlewRate, StateBound, split_constraints
+from .model.equivalent import equivalent_control, stuck_intervals
+from .model.intersample import IntersampleGrid, fastest_period, points_per_interval
+from .model.manoeuvre import Manoeuvre, rigid_translation
 from .result import DesignResult
-from .search import MinimumTimeSearch, minimum_time
+from .simulation.verify import verify_input
 from .validation import finite_scalar, keyword_alias, parameter_names, sample_count
-from .verify import verify_input
 
 __all__ = ["design_rest_to_rest", "design_fixed_time", "rigid_translation"]
 
@@ -115,8 +110,8 @@ def _with_cuts(lp, N, stuck_tolerance, first, again, budget):
     until no cut is violated.
 
     Cuts are intersample velocity, breakaway and state-bound rows
-    (:mod:`ctrlfric.intersample`).  Returns the last
-    :class:`~ctrlfric.search.MinimumTimeSearch`, the solves in all and the
+    (:mod:`ctrlfric._lp.cuts`).  Returns the last
+    :class:`~ctrlfric._lp.search.MinimumTimeSearch`, the solves in all and the
     number of cut rounds.
     """
     search = first()
@@ -166,7 +161,7 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     The input is sampled on ``N`` equal intervals (zero-order hold).  With
     friction, the frictional body's velocity is kept at least ``eps`` at the
     samples (Eq. 10) and at least ``eps`` between them wherever it slides
-    (cut rows, :mod:`ctrlfric.intersample`), which makes the friction the
+    (cut rows, :mod:`ctrlfric._lp.cuts`), which makes the friction the
     constant bias ``f_c`` of Eq. (4); the first input breaks the body away
     (Eq. 11), and so does every input that restarts it after stiction.
     Without friction the same call solves the classic time-optimal LP.  The
@@ -196,10 +191,10 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
         LP backend.  ``'auto'`` (the default) solves the LPs in the paper's
         condensed form (in blocks of about ``sqrt(N)`` samples, the sample
         rows generated) by HiGHS's warm-started dual simplex
-        (:mod:`ctrlfric.condensed`), and an LP in the banded form by
-        Clarabel's interior point (:mod:`ctrlfric.lp`) where HiGHS fails,
+        (:mod:`ctrlfric._lp.condensed`), and an LP in the banded form by
+        Clarabel's interior point (:mod:`ctrlfric._lp.sampled`) where HiGHS fails,
         calls it infeasible or its vertex leaves the bounds; ``'clarabel'``
-        and ``'highs'`` solve every LP banded (:mod:`ctrlfric.lpsolvers`).
+        and ``'highs'`` solve every LP banded (:mod:`ctrlfric._lp.backends`).
         ``DesignResult.solver`` names the backend of the design's LP:
         ``'highs-condensed'``, ``'clarabel'`` or ``'highs'``.
     tf_rtol : float, optional
@@ -227,9 +222,9 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     robust : RangeRobustness, optional
         Range-robust design: the residual of the plant with the parameter
         scaled by each factor is bounded by the tolerance (multi-model LP,
-        :mod:`ctrlfric.robust`).  Cannot be combined with ``desensitize``.
+        :mod:`ctrlfric.model.robust`).  Cannot be combined with ``desensitize``.
     constraints : list, optional
-        User constraints (:mod:`ctrlfric.constraints`):
+        User constraints (:mod:`ctrlfric.model.constraints`):
         :class:`~ctrlfric.StateBound` (also :func:`~ctrlfric.deflection_limit`,
         :func:`~ctrlfric.velocity_limit`) and :class:`~ctrlfric.SlewRate` are
         rows of the same LP and keep the fast search; state bounds hold at
@@ -257,7 +252,7 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
         design with cut rows).  The verification accepts up to 1e-6.
         ``success`` is False (with a :class:`VerificationWarning`) when any
         independent check misses its threshold (listed in
-        :func:`ctrlfric.verify.verify_input`: ``1e-6 L`` in the stick-slip
+        :func:`ctrlfric.simulation.verify.verify_input`: ``1e-6 L`` in the stick-slip
         simulation, ``1e-3 L`` for designs that hold the body stuck).
         ``tf_certified`` is False when solver trouble or the LP budget left
         the minimum bracketed more widely than ``tf_rtol`` (``tf_lower``).
@@ -301,7 +296,7 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     and the LP input is kept where the body comes to rest within an
     interval.
 
-    :func:`ctrlfric.intersample.find_cuts` (and, for state bounds,
+    :func:`ctrlfric._lp.cuts.find_cuts` (and, for state bounds,
     ``find_bound_cuts``) checks every reach LP's solution on the design's
     grid between the samples, during the search: violated points and weak
     restarts become LP rows at once and the reach LP is solved again at the
@@ -348,7 +343,7 @@ def design_fixed_time(sys, final_state=None, tf=None, initial_state=0, *, umax, 
     the friction constraints, the intersample cuts and the user's
     ``constraints``) at a fixed ``tf``, with the target reached exactly and
     an objective over the input samples, solved through cvxpy
-    (:mod:`ctrlfric.convex`):
+    (:mod:`ctrlfric._lp.convex`):
 
     * ``'fuel'``: ``sum |u_k| dt`` (an LP);
     * ``'peak'``: ``max |u_k|`` (an LP);
@@ -370,7 +365,7 @@ def design_fixed_time(sys, final_state=None, tf=None, initial_state=0, *, umax, 
     objective : {'fuel', 'peak', 'energy'}
     constraints : list, optional
         :class:`~ctrlfric.StateBound`, :class:`~ctrlfric.SlewRate` and cvxpy
-        callables ``f(x, u, t)`` (:mod:`ctrlfric.constraints`).
+        callables ``f(x, u, t)`` (:mod:`ctrlfric.model.constraints`).
     solver : str, optional
         cvxpy solver name (default Clarabel).
     desensitize, sensitivity_order, eliminate_rigid_body
@@ -655,7 +650,7 @@ def _equivalent_input(manoeuvre, lp, solution, N):
         extremes = inner.min(axis=0), inner.max(axis=0)
     # under a slew rate the LP input stays on where it holds the body: Eq. (15)'s switch-off
     # is a jump of up to f_s in the applied input
-    u_eq = equivalent_control(solution.inputs, stuck, friction.static, friction.coulomb,
+    u_eq = equivalent_control(solution.inputs, stuck, friction,
                               spring_force=spring, hold_margin=get("equivalent.hold_margin"),
                               spring_peak=peak, keep_holding=lp.slew_rate is not None,
                               spring_range=extremes)

@@ -21,10 +21,9 @@ import numpy as np
 from control import ControlPlot
 
 from .exceptions import CtrlfricError
-from .sweep import residual_energy_sweep
 
 __all__ = ["design_plot", "pulse_sequence_plot", "refined_plot", "switching_map_plot",
-           "pulse_comparison_plot", "tradeoff_plot", "residual_energy_plot"]
+           "pulse_comparison_plot", "tradeoff_plot", "energy_sweep_plot"]
 
 
 def _axes(ax, shape, figsize):
@@ -220,6 +219,16 @@ def switching_map_plot(switching, *, ax=None):
     control.ControlPlot
         One line per switch time ``t1, t2, ...`` (NaN where a design has
         fewer), then ``t_f``.
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> ex = cf.paper.two_mass_example()
+    >>> m = cf.switching_map(ex.sys, ex.friction, ex.umax, [0.001, 0.1], num_samples=80,
+    ...                      progress=False)
+    >>> cplt = cf.switching_map_plot(m)
+    >>> cplt.axes[0, 0].get_xscale()
+    'log'
     """
     fig, axes, new = _axes(ax, (1, 1), (8, 4.5))
     a = axes[0, 0]
@@ -266,6 +275,14 @@ def pulse_comparison_plot(comparison, *, designs=None, ax=None):
     control.ControlPlot
         ``lines[r, 0]``: the input of row ``r``; ``lines[r, 1 + j]``: ``x1``,
         ``x2`` on plant ``j``.
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> cmp = cf.compare_pulse_designs(num_samples=120)
+    >>> cplt = cf.pulse_comparison_plot(cmp)
+    >>> cplt.axes.shape[0] == len(cmp.names)
+    True
     """
     rows = list(range(len(comparison.names))) if designs is None else list(designs)
     m = len(comparison.plants)
@@ -303,6 +320,15 @@ def tradeoff_plot(tradeoff, *, ax=None):
     -------
     control.ControlPlot
         The range-robust line first, then one marker per other design.
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> tr = cf.robust_tradeoff(cf.mass_spring_chain([1, 1], 1.0), [1, 1, 0, 0], umax=1,
+    ...                         tolerances=(0.05,), num_samples=60)
+    >>> cplt = cf.tradeoff_plot(tr)
+    >>> len(cplt.lines[0, 0]) >= 1
+    True
     """
     fig, axes, _ = _axes(ax, (1, 1), (6, 4))
     a = axes[0, 0]
@@ -317,40 +343,43 @@ def tradeoff_plot(tradeoff, *, ax=None):
     return _result(fig, axes, np.array([[legend]]))
 
 
-def residual_energy_plot(results, parameter="k", factors=None, labels=None, ax=None):
-    """Residual energy against parameter error for several designs (Figure 12).
+def energy_sweep_plot(sweeps, parameter="k", labels=None, ax=None):
+    """Residual energy against parameter error, one line per sweep (Figure 12).
+
+    Draws data only: the sweeps come from
+    :func:`ctrlfric.residual_energy_sweep` (or
+    :func:`ctrlfric.residual_energy_plot`, which computes and draws them).
 
     Parameters
     ----------
-    results : list of DesignResult
+    sweeps : list of (ndarray, ndarray)
+        ``(factors, energies)`` of each design: parameter multipliers and the
+        residual energy (J) at each.
     parameter : str
-        Chain parameter that is in error (``'k'`` every spring, ``'m2'`` ...).
-    factors : array_like, optional
-        Parameter multipliers (see :func:`ctrlfric.residual_energy_sweep`).
+        Name of the parameter in error, for the axis label.
     labels : list of str, optional
-        One per design; default ``'desensitized'`` or ``'regular'``.
+        One per sweep; default ``'design 1'``, ``'design 2'``, ...
     ax : matplotlib Axes, optional
 
     Returns
     -------
     control.ControlPlot
-        One line per design: error in percent against the energy (J).
+        One line per sweep: error in percent against the energy (J).
 
     Examples
     --------
+    >>> import numpy as np
     >>> import ctrlfric as cf
-    >>> sys = cf.mass_spring_chain([1, 1], 1.0)
-    >>> res = cf.design_rest_to_rest(sys, [1, 1, 0, 0], umax=1, num_samples=60)
-    >>> cplt = cf.residual_energy_plot([res], 'k', [0.9, 1.1])
+    >>> f = np.array([0.9, 1.0, 1.1])
+    >>> cplt = cf.energy_sweep_plot([(f, np.array([1e-3, 1e-9, 2e-3]))], "k")
     >>> cplt.axes[0, 0].get_xlabel()
     'error in k (%)'
     """
     fig, axes, _ = _axes(ax, (1, 1), (6, 4))
     a = axes[0, 0]
-    for i, res in enumerate(results):
-        f, e = residual_energy_sweep(res, parameter, factors)
-        label = labels[i] if labels else ("desensitized" if res.sensitivity else "regular")
-        a.semilogy(100 * (f - 1), np.maximum(e, 1e-300), "o-", label=label)
+    for i, (f, e) in enumerate(sweeps):
+        label = labels[i] if labels else f"design {i + 1}"
+        a.semilogy(100 * (np.asarray(f, float) - 1), np.maximum(e, 1e-300), "o-", label=label)
     a.set_xlabel(f"error in {parameter} (%)")
     a.set_ylabel("residual energy (J)")
     legend = a.legend(fontsize="small")

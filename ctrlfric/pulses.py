@@ -10,8 +10,8 @@ import json
 import numpy as np
 
 from .exceptions import CtrlfricError
-from .export import Tabular
-from .manoeuvre import input_span
+from .io.export import Tabular
+from .model.manoeuvre import input_span
 from .plots import pulse_sequence_plot
 from .validation import finite_array
 

@@ -5,7 +5,7 @@ A digital servo changes its command only at multiples of its period ``P``.
 pulse sequence to the nearest tick; :class:`QuantizedInput` (what
 :meth:`ctrlfric.DesignResult.quantize` returns) then runs the rounded input
 through the stick-slip simulator
-(:func:`ctrlfric.verify.verify_sequence`) and reports what the rounding cost:
+(:func:`ctrlfric.simulation.verify.verify_sequence`) and reports what the rounding cost:
 the final-position error and the residual energy.  Rounding moves a switch
 by at most ``P / 2``, so a bang-bang input of amplitude ``u`` on a body of
 mass ``m`` misses its target by about ``u P^2 / m`` per switch: choose ``P``
@@ -15,8 +15,8 @@ from the accuracy the machine needs, and read the answer off
 
 import numpy as np
 
-from .export import Tabular
-from .verify import verify_sequence
+from .io.export import Tabular
+from .simulation.verify import verify_sequence
 
 __all__ = ["QuantizedInput"]
 
@@ -42,7 +42,7 @@ class QuantizedInput(Tabular):
     largest_shift : float
         Largest change of a breakpoint that was kept (s), at most ``P / 2``.
     verification : Verification
-        :func:`ctrlfric.verify.verify_sequence` of the quantised input on
+        :func:`ctrlfric.simulation.verify.verify_sequence` of the quantised input on
         the stick-slip model.
     success : bool
         Whether the quantised input still passes that verification.

@@ -30,9 +30,9 @@ for the segment durations in continuous time, within a budget of seconds:
 
 Every refined profile is verified independently: the pulse sequence runs
 through the stick-slip simulator on a dense grid (at least 2000 points
-besides the switch times, :func:`ctrlfric.verify.verify_sequence`) and is
+besides the switch times, :func:`ctrlfric.simulation.verify.verify_sequence`) and is
 judged by the design's own checks with the thresholds of a sliding design
-(:func:`ctrlfric.verify.acceptance_thresholds`: final position ``1e-6 L``,
+(:func:`ctrlfric.simulation.verify.acceptance_thresholds`: final position ``1e-6 L``,
 residual energy ``1e-10 (1 + w_max^2 t_f^2)``, bounds; backward travel
 ``<= 1e-6 L``, config ``verify.refined_backward_rtol``, a brief reversal being
 part of the simulated nonlinear model); its ``t_f`` may lie below the LP's
@@ -50,12 +50,12 @@ from scipy.optimize import OptimizeResult, least_squares, minimize
 
 from .config import get
 from .exceptions import CtrlfricError
-from .export import html_table
+from .io.export import html_table
 from .plots import refined_plot
 from .pulses import BANG, COMPENSATION, OFF, PulseSequence
 from .quantize import QuantizedInput
-from .simulate import simulate_friction
-from .verify import verify_sequence
+from .simulation.simulate import simulate_friction
+from .simulation.verify import verify_sequence
 
 __all__ = ["refine", "RefinedDesign"]
 
@@ -109,7 +109,7 @@ class RefinedDesign(OptimizeResult):
     iterations : int
     response : FrictionResponseData or None
     verification : Verification or None
-        The record of :func:`ctrlfric.verify.verify_sequence` (None when
+        The record of :func:`ctrlfric.simulation.verify.verify_sequence` (None when
         nothing was verified).
     design : DesignResult
         The sampled design that was refined (its pulses are the verified
@@ -518,7 +518,7 @@ def _shoot(result, structure, budget, max_iter, *, keep_tf):
 # ---- verification -------------------------------------------------------------
 
 def _verify(result, seq, fields, dense_points):
-    """Independent check of a refined sequence (:func:`ctrlfric.verify.verify_sequence`)
+    """Independent check of a refined sequence (:func:`ctrlfric.simulation.verify.verify_sequence`)
     and of its final time against the sampled minimum."""
     check = verify_sequence(result.manoeuvre, seq, dense_points=dense_points)
     tf = seq.tf

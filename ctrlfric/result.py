@@ -6,13 +6,13 @@ import control as ct
 import numpy as np
 
 from .exceptions import VerificationWarning
-from .export import Tabular, html_table, with_units
+from .io.export import Tabular, html_table, with_units
+from .model.robust import MultiModel
+from .model.sensitivity import SensitivityModel
 from .plots import design_plot
 from .pulses import PulseSequence
 from .quantize import QuantizedInput
 from .refine import refine
-from .robust import MultiModel
-from .sensitivity import SensitivityModel
 
 __all__ = ["DesignResult", "UNITS"]
 
@@ -43,15 +43,15 @@ class DesignResult(Tabular):
         ``'design verified'`` or what missed.
     manoeuvre : Manoeuvre
         The validated problem: plant, friction, end states, bounds, ``L``,
-        ``T`` (:mod:`ctrlfric.manoeuvre`).
+        ``T`` (:mod:`ctrlfric.model.manoeuvre`).
     augmentation : Augmentation
-        What the LP added to the plant: :class:`~ctrlfric.augmentation.NoAugmentation`,
+        What the LP added to the plant: :class:`~ctrlfric.model.augmentation.NoAugmentation`,
         a :class:`~ctrlfric.SensitivityModel` or a
-        :class:`~ctrlfric.robust.MultiModel`.
+        :class:`~ctrlfric.model.robust.MultiModel`.
     search : MinimumTimeSearch
         Record of the minimum-time search (bracket, LP history).
     verification : Verification
-        Every figure of :func:`ctrlfric.verify.verify_input`.
+        Every figure of :func:`ctrlfric.simulation.verify.verify_input`.
     tf, dt : float
         Final time and sample interval.
     num_samples : int
@@ -91,7 +91,7 @@ class DesignResult(Tabular):
         time, not certified minimal to ``tf_rtol``).
     cut_rounds : int
         Rounds of intersample-velocity, breakaway and state-bound cuts added
-        to the LP, during the search and after it (:mod:`ctrlfric.intersample`).
+        to the LP, during the search and after it (:mod:`ctrlfric._lp.cuts`).
     design_seconds, verify_seconds : float
         Wall time of the design and of its verification.
     solver, solver_status : str
@@ -99,7 +99,7 @@ class DesignResult(Tabular):
     velocity_epsilon : float
         ``eps`` of Eq. (10) in m/s.
     constraints : list
-        The user's constraints (:mod:`ctrlfric.constraints`).
+        The user's constraints (:mod:`ctrlfric.model.constraints`).
     objective : str
         ``'time'`` (minimum time, :func:`~ctrlfric.design_rest_to_rest`) or the
         objective of :func:`~ctrlfric.design_fixed_time` (``'fuel'``,

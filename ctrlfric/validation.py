@@ -1,6 +1,7 @@
 """Small argument checks shared by the public functions."""
 
 import numbers
+import warnings
 
 import numpy as np
 
@@ -84,6 +85,39 @@ def parameter_names(value, name="desensitize"):
         raise CtrlfricError(f"{name} is empty; give a parameter name such as 'k' "
                             "(every spring), 'k1', 'm2' or 'c1', or None")
     return names
+
+
+def renamed_keyword(value, old_value, name, old_name, function):
+    """A keyword renamed to python-control's spelling, its old name kept for a release.
+
+    Returns ``old_value`` (with a :class:`DeprecationWarning`) when only the old name
+    was given, else ``value``; both given is a ``TypeError``.
+
+    Examples
+    --------
+    >>> import warnings
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     renamed_keyword(None, 3.0, "umax", "force", "rigid_body_pulse")
+    3.0
+    >>> str(caught[0].message)
+    "rigid_body_pulse: 'force' is now called 'umax'; the old name goes in the next release"
+    """
+    if old_value is None:
+        return value
+    if value is not None:
+        raise TypeError(f"{function}: give {name} (or its old name {old_name}), not both")
+    warnings.warn(f"{function}: {old_name!r} is now called {name!r}; the old name goes in "
+                  "the next release", DeprecationWarning, stacklevel=3)
+    return old_value
+
+
+def required(value, name, function):
+    """``value``, or a ``TypeError`` naming the missing argument (for arguments that
+    became optional only so that their old names could be given instead)."""
+    if value is None:
+        raise TypeError(f"{function}() missing required argument {name!r}")
+    return value
 
 
 def keyword_alias(value, alias, name, alias_name, default=None):

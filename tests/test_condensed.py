@@ -10,13 +10,14 @@ from scipy.linalg import expm
 from test_property import cases
 
 import ctrlfric as cf
-import ctrlfric.condensed as condensed
-from ctrlfric.augmentation import augmentation_for
+import ctrlfric._lp.condensed as condensed
+from ctrlfric._lp.cuts import find_bound_cuts
+from ctrlfric._lp.responses import impulse_responses
+from ctrlfric._lp.sampled import RestToRestLP
 from ctrlfric.exceptions import InfeasibleError
-from ctrlfric.intersample import expm_batch, fastest_period, find_bound_cuts
-from ctrlfric.lp import RestToRestLP
-from ctrlfric.manoeuvre import Manoeuvre
-from ctrlfric.responses import impulse_responses
+from ctrlfric.model.augmentation import augmentation_for
+from ctrlfric.model.intersample import expm_batch, fastest_period
+from ctrlfric.model.manoeuvre import Manoeuvre
 from ctrlfric.validation import parameter_names
 
 

@@ -104,19 +104,18 @@ def test_a_slew_rate_holds_on_the_applied_input_through_stiction(free, positive)
     assert np.abs(np.diff(res.inputs_equivalent)).max() <= slew * (1 + 1e-9)
     assert check_success(_case(res, 0.01), res) == []
     # Eq. (15) on the same LP input would fail the rate: the check can fail
-    paper = cf.equivalent_control(res.inputs, res.stuck, EX.friction.static,
-                                  EX.friction.coulomb)
+    paper = cf.equivalent_control(res.inputs, res.stuck, EX.friction)
     assert np.abs(np.diff(paper)).max() > 1.5 * slew
 
 
 def test_a_violated_constraint_fails_verification(free):
     stretch = cf.deflection_limit(0, 1, 0.25 * np.abs(free.states[1] - free.states[0]).max())
-    check = cf.verify.verify_input(free.manoeuvre, free.time, free.inputs,
+    check = cf.simulation.verify.verify_input(free.manoeuvre, free.time, free.inputs,
                                    free.inputs_equivalent, stuck=free.stuck,
                                    constraints=[stretch])
     assert not check.passed and check.constraint_violation > 1e-3
     assert any("deflection x2 - x1" in f for f in check.failures)
-    slew = cf.verify.verify_input(free.manoeuvre, free.time, free.inputs,
+    slew = cf.simulation.verify.verify_input(free.manoeuvre, free.time, free.inputs,
                                   free.inputs_equivalent, stuck=free.stuck,
                                   constraints=[cf.SlewRate(400.0)])
     assert not slew.passed and any(f.startswith("slew rate 400 N") for f in slew.failures)
@@ -139,7 +138,7 @@ def test_cvxpy_callable_at_the_samples():
     assert np.abs(res.inputs[early]).max() <= cap * (1 + 1e-6)
     assert not any("first_half_gentle" in f for f in res.verification.failures)
     # the verification evaluates the callable itself: the unconstrained input fails it
-    check = cf.verify.verify_input(base.manoeuvre, base.time, base.inputs,
+    check = cf.simulation.verify.verify_input(base.manoeuvre, base.time, base.inputs,
                                    base.inputs_equivalent, constraints=[first_half_gentle])
     assert not check.passed
     assert any(f.startswith("constraint first_half_gentle") for f in check.failures)

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 import ctrlfric as cf
-from ctrlfric.lp import RestToRestLP, condensed_final_response, implied_rows, propagate
-from ctrlfric.lpsolvers import SolverCache, solve_lp
-from ctrlfric.search import minimum_time
+from ctrlfric._lp.backends import SolverCache, solve_lp
+from ctrlfric._lp.sampled import RestToRestLP, condensed_final_response, implied_rows, propagate
+from ctrlfric._lp.search import minimum_time
 
 
 def _desensitized_lp(condense, d=0.1):

@@ -1,4 +1,4 @@
-"""The plant analysis (ctrlfric.plant) and the manoeuvre (ctrlfric.manoeuvre)."""
+"""The plant analysis (ctrlfric.model.plant) and the manoeuvre (ctrlfric.model.manoeuvre)."""
 
 import control as ct
 import numpy as np
@@ -6,7 +6,7 @@ import pytest
 from oracles import Case, chain_matrices
 
 import ctrlfric as cf
-from ctrlfric.plant import chain_from_statespace, frictional_plant
+from ctrlfric.model.plant import chain_from_statespace, frictional_plant
 
 
 def _case(masses, springs, actuated=0, dampers=None):

@@ -159,7 +159,8 @@ def test_switching_map_with_executor(two_mass):
 
 
 def test_progress_bar_only_when_slow_and_asked(capsys, monkeypatch):
-    from ctrlfric import parallel, progress
+    from ctrlfric.io import progress
+    from ctrlfric.studies import parallel
 
     parallel.map_sweep(abs, [1, 2], progress=True)
     assert capsys.readouterr().err == ""          # quicker than PROGRESS_DELAY

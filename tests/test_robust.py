@@ -1,4 +1,4 @@
-"""Range-robust designs (ctrlfric.robust) and their study (ctrlfric.tradeoff)."""
+"""Range-robust designs (ctrlfric.model.robust) and their study (ctrlfric.studies.tradeoff)."""
 
 import numpy as np
 import pytest
@@ -40,7 +40,7 @@ def test_every_copy_ends_in_its_box():
 
 def test_multi_model_stacks_scaled_copies():
     chain = cf.MassSpringChain([2.0, 3.0], 7.0)
-    mm = cf.robust.multi_model(chain.statespace(), cf.RangeRobustness("k", (0.5, 2.0), 0.1))
+    mm = cf.model.robust.multi_model(chain.statespace(), cf.RangeRobustness("k", (0.5, 2.0), 0.1))
     A = np.asarray(mm.sys.A)
     assert A.shape == (12, 12) and not mm.condense
     # the second copy's spring is twice the nominal one: -k/m1 in the velocity row

@@ -20,7 +20,7 @@ def test_below_breakaway_stays_stuck():
     sys = cf.mass_spring_chain([1.0], [])
     resp = cf.simulate_friction(sys, [0, 1], [1.4], cf.Friction(1.5, 1.0))
     np.testing.assert_array_equal(resp.final_state, [0.0, 0.0])
-    assert np.all(resp.mode == cf.simulate.STUCK)
+    assert np.all(resp.mode == cf.simulation.simulate.STUCK)
 
 
 def test_breakaway_when_force_exceeds_static():

@@ -22,17 +22,40 @@ def test_ruff_check_is_clean():
     assert out.returncode == 0, out.stdout + out.stderr
 
 
+def _module_name(path):
+    """Dotted name below ``ctrlfric`` of a package file (``_lp.search``, ``design``)."""
+    parts = list(path.relative_to(ROOT / "ctrlfric").with_suffix("").parts)
+    if parts[-1] == "__init__":
+        parts = parts[:-1]
+    return ".".join(parts)
+
+
+def _resolve(module, is_package, node):
+    """The package modules that a relative ``from`` import names, or ``set()``."""
+    base = module.split(".") if module else []
+    if not is_package:
+        base = base[:-1]
+    if node.level > 1:
+        base = base[:len(base) - (node.level - 1)]
+    if node.module:
+        return {".".join(base + node.module.split("."))}
+    return {".".join(base + [a.name]) for a in node.names}
+
+
 def _package_imports():
-    """``{module: (top-level package imports, function-level package imports)}``."""
+    """``{module: (top-level package imports, function-level package imports)}``, every
+    module of every subpackage, imports resolved to dotted names below ``ctrlfric``
+    (``from .. import config`` in ``_lp/search.py`` is ``config``)."""
     out = {}
-    for path in sorted((ROOT / "ctrlfric").glob("*.py")):
+    for path in sorted((ROOT / "ctrlfric").rglob("*.py")):
         tree = ast.parse(path.read_text())
+        module = _module_name(path)
         top, nested = set(), set()
         for node in ast.walk(tree):
-            if isinstance(node, ast.ImportFrom) and node.level == 1:
-                names = [node.module] if node.module else [a.name for a in node.names]
+            if isinstance(node, ast.ImportFrom) and node.level >= 1:
+                names = _resolve(module, path.name == "__init__.py", node)
                 (top if node in tree.body else nested).update(names)
-        out[path.stem] = (top, nested)
+        out[module] = (top, nested)
     return out
 
 
@@ -68,3 +91,64 @@ def test_no_import_cycles_and_no_function_level_package_imports():
     # the check finds a cycle where there is one (robust -> design -> robust, as it was)
     assert _cycle({"robust": ({"design"},), "design": ({"robust", "lp"},), "lp": (set(),)}) \
         == ["design", "robust", "design"]
+
+
+#: the layers of the package, lowest first: a module imports from its own layer or lower
+#: ones only (the face, ``__init__``, stands above them all)
+LAYERS = [
+    {"exceptions", "config", "validation", "io"},
+    {"model"},
+    {"simulation", "_lp"},
+    {"plots", "pulses", "quantize", "refine", "result", "baseline", "design"},
+    {"studies"},
+    {"cli", "__main__", "_moved"},
+]
+
+
+def _layer(module):
+    top = module.split(".")[0] if module else ""
+    for i, members in enumerate(LAYERS):
+        if top in members:
+            return i
+    return len(LAYERS)  # the face: ctrlfric/__init__.py
+
+
+def _upward(graph):
+    """``(module, imported)`` pairs where a module imports from a higher layer, or where
+    the verifier (``simulation``) imports the engine (``_lp``)."""
+    bad = []
+    for module, imports in graph.items():
+        for dep in imports[0]:
+            if _layer(dep) > _layer(module) or (
+                    module.startswith("simulation") and dep.startswith("_lp")):
+                bad.append((module, dep))
+    return sorted(bad)
+
+
+def test_layers_import_downwards_only_and_the_verifier_not_the_engine():
+    graph = _package_imports()
+    assert {m.split(".")[0] for m in graph} - set().union(*LAYERS) == {""}, \
+        "a module outside LAYERS: give it a layer"
+    assert _upward(graph) == [], f"imports that run upwards: {_upward(graph)}"
+    # the check finds what it is for: a plot that computes a study, a verifier on the engine
+    assert _upward({"plots": ({"studies.sweep"},), "simulation.verify": ({"_lp.cuts"},)}) \
+        == [("plots", "studies.sweep"), ("simulation.verify", "_lp.cuts")]
+
+
+def test_old_module_paths_still_import_with_a_deprecation_warning():
+    import importlib
+    import warnings
+
+    for old, new in [("lp", "_lp.sampled"), ("verify", "simulation.verify"),
+                     ("plant", "model.plant")]:
+        sys.modules.pop(f"ctrlfric.{old}", None)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            module = importlib.import_module(f"ctrlfric.{old}")
+        assert module is importlib.import_module(f"ctrlfric.{new}")
+        assert module.__spec__.name == f"ctrlfric.{new}"
+        assert any(issubclass(w.category, DeprecationWarning) and new in str(w.message)
+                   for w in caught)
+    with pytest.warns(DeprecationWarning, match="model.intersample and ctrlfric._lp.cuts"):
+        sys.modules.pop("ctrlfric.intersample", None)
+        from ctrlfric.intersample import IntersampleGrid, find_cuts  # noqa: F401

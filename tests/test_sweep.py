@@ -1,4 +1,5 @@
-"""Residual energy under parameter error (ctrlfric.sweep), against the test's own propagation."""
+"""Residual energy under parameter error (ctrlfric.studies.sweep), against the test's own
+propagation."""
 
 import numpy as np
 import pytest

@@ -8,9 +8,14 @@ from scipy.linalg import expm
 
 import ctrlfric as cf
 from ctrlfric.cli import main
-from ctrlfric.intersample import BOUND_GRID_REFINEMENT, fastest_period, points_per_interval
-from ctrlfric.plant import frictional_plant
-from ctrlfric.verify import backward_travel, intersample_velocity, propagate_zoh, verify_input
+from ctrlfric.model.intersample import BOUND_GRID_REFINEMENT, fastest_period, points_per_interval
+from ctrlfric.model.plant import frictional_plant
+from ctrlfric.simulation.verify import (
+    backward_travel,
+    intersample_velocity,
+    propagate_zoh,
+    verify_input,
+)
 
 
 def _check(res, raw, eq):
@@ -152,8 +157,8 @@ def test_a_peak_right_after_a_sample_is_measured_by_the_check_and_the_cuts():
     # h / 4 half a grid step h = 1 / M after the sample and is 0 again at the next grid
     # point, so on the grid the bound x <= 0 holds exactly; the check and the cut finder
     # both find the peak (closed form x(s) = s - M s^2) and where it is
-    from ctrlfric.intersample import IntersampleGrid
-    from ctrlfric.verify import _bound_excess
+    from ctrlfric.model.intersample import IntersampleGrid
+    from ctrlfric.simulation.verify import _bound_excess
 
     M = 16
     plant = frictional_plant(cf.mass_spring_chain([1.0], []))

@@ -5,7 +5,7 @@
 # breakaway.  A real stage also has a travel or deflection limit, an amplifier
 # a slew-rate limit, and at a fixed seek time an engineer may want the least
 # fuel or the lowest peak force.  ctrlfric adds them in two ways
-# ({mod}`ctrlfric.constraints`):
+# ({mod}`ctrlfric.model.constraints`):
 #
 # * **built-in linear constraints** ({class}`ctrlfric.StateBound`,
 #   {func}`ctrlfric.deflection_limit`, {func}`ctrlfric.velocity_limit`,
@@ -15,7 +15,7 @@
 #   it), to `1e-6` of its scale;
 # * **any convex constraint** as a callable `f(x, u, t)` returning cvxpy
 #   constraints on the sampled trajectory; the search then continues through
-#   cvxpy ({mod}`ctrlfric.convex`), seconds instead of a tenth of one, and the
+#   cvxpy ({mod}`ctrlfric._lp.convex`), seconds instead of a tenth of one, and the
 #   callable holds at the samples only.
 #
 # ## A deflection limit on the paper's two-mass plant
