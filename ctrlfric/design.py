@@ -16,10 +16,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._lp.backends import SOLVERS
-from ._lp.convex import OBJECTIVES, convex_minimum_time, solve_convex
-from ._lp.cuts import find_bound_cuts, find_cuts
+from ._lp.budget import Budget
+from ._lp.convex import OBJECTIVES, solve_convex
+from ._lp.policy import SolvePolicy
+from ._lp.rounds import CutSearch
 from ._lp.sampled import RestToRestLP
-from ._lp.search import MinimumTimeSearch, minimum_time
+from ._lp.search import MinimumTimeSearch
 from .config import get
 from .exceptions import (
     CtrlfricError,
@@ -82,54 +84,21 @@ def _check_size(lp, N):
                             f"'design.max_lp_bytes'); use num_samples <= {most}")
 
 
-#: rounds of cuts (intersample velocity, breakaway, state bounds) added and searched again
-MAX_CUT_ROUNDS = 8
-#: a search that fails with breakaway rows in its LP is tried again with the body kept
-#: sliding at their samples, this many stuck tolerances above the velocity floor (the
-#: stuck rule calls a body stuck up to one)
-SLIDING_SPEED = 2.0
-#: reach solutions whose value lies this close to 1 are checked for cuts during the search
-EARLY_CUT_BAND = 1e-3
-#: the exact LP is solved again by HiGHS (a vertex, exact to rounding) when its
-#: interior-point inputs, propagated, miss the target by more than this (scaled; the
-#: verification accepts 1e-6, the paper's designs measure up to 3e-7): a badly
-#: conditioned LP can meet its rows only to the solver tolerance, and the errors add up
-#: over the N steps
-RESOLVE_ABOVE = 5e-7
 #: the search gives up above this many times the manoeuvre's time scale
 TF_MAX_FACTOR = 100.0
 
 
-def _bound_cuts_of(lp, solution):
-    """State-bound cuts of a solution, unless its LP solve checked them already."""
-    return [] if solution.bounds_checked else find_bound_cuts(lp, solution)
-
-
-def _with_cuts(lp, N, stuck_tolerance, first, again, budget):
-    """Search (``first()``), then cut and search again (``again(search, budget left)``)
-    until no cut is violated.
-
-    Cuts are intersample velocity, breakaway and state-bound rows
-    (:mod:`ctrlfric._lp.cuts`).  Returns the last
-    :class:`~ctrlfric._lp.search.MinimumTimeSearch`, the solves in all and the
-    number of cut rounds.
-    """
-    search = first()
-    solves, rounds = search.lp_solves, 0
-    while rounds < MAX_CUT_ROUNDS:
-        velocity, breakaway = find_cuts(lp, search.solution, stuck_tolerance)
-        bounds = _bound_cuts_of(lp, search.solution)
-        if not (velocity or breakaway or bounds):
-            break
-        rounds += 1
-        lp.add_cuts(N, search.tf / N, velocity, breakaway, bounds)
-        if budget - solves <= 0:
-            raise InfeasibleError(f"the minimum-time search used its budget of {budget} LPs "
-                                  "while keeping the velocity positive between samples; "
-                                  "raise max_lp_solves or num_samples")
-        search = again(search, budget - solves)
-        solves += search.lp_solves
-    return search, solves, rounds
+def _engine(lp, manoeuvre, settings, started):
+    """The design's solve policy (one budget of LPs and seconds from ``started``) and its
+    :class:`~ctrlfric._lp.rounds.CutSearch`."""
+    budget = Budget(settings.max_lp_solves, get("design.max_seconds"), start=started)
+    policy = SolvePolicy(lp, budget)
+    search = CutSearch(policy, num_samples=settings.num_samples,
+                       time_scale=manoeuvre.time_scale, rtol=settings.tf_rtol,
+                       stuck_tolerance=_stuck_tolerance(manoeuvre),
+                       tf_max=TF_MAX_FACTOR * manoeuvre.time_scale,
+                       coarse_samples=get("design.coarse_samples"))
+    return policy, search
 
 
 def _sampling_hint(plant, tf, N):
@@ -327,9 +296,10 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     augmentation, lp, user, callables = _problem(manoeuvre, settings, desensitize, robust,
                                                  sensitivity_order, eliminate_rigid_body,
                                                  constraints)
-    search, lp_solves, cut_rounds = _search(lp, manoeuvre, settings, started, callables)
-    return _result(manoeuvre, augmentation, lp, search, settings, started, lp_solves,
-                   cut_rounds, user + callables, "time")
+    policy, cut_search = _engine(lp, manoeuvre, settings, started)
+    search = _search(cut_search, manoeuvre, callables)
+    return _result(manoeuvre, augmentation, policy, search, settings, started,
+                   cut_search.rounds, user + callables, "time")
 
 
 def design_fixed_time(sys, final_state=None, tf=None, initial_state=0, *, umax, umin=None,
@@ -414,15 +384,17 @@ def design_fixed_time(sys, final_state=None, tf=None, initial_state=0, *, umax, 
                                                  sensitivity_order, eliminate_rigid_body,
                                                  constraints)
 
+    policy, cut_search = _engine(lp, manoeuvre, settings, started)
+
     def solve(*_):
+        policy.budget.spend()
         sol = solve_convex(lp, tf, N, manoeuvre, callables, objective=objective, solver=solver)
         return MinimumTimeSearch(tf=tf, lower=np.nan, solution=sol, lp_solves=1,
                                  history=[(N, tf, 1.0)])
 
-    search, solves, rounds = _with_cuts(lp, N, _stuck_tolerance(manoeuvre), solve, solve,
-                                        settings.max_lp_solves)
+    search, rounds = cut_search.with_cuts(solve, solve)
     _sampling_check(manoeuvre.plant, tf, N)
-    return _result(manoeuvre, augmentation, lp, search, settings, started, solves, rounds,
+    return _result(manoeuvre, augmentation, policy, search, settings, started, rounds,
                    user + callables, objective, solver=f"cvxpy:{solver or 'CLARABEL'}")
 
 
@@ -474,43 +446,17 @@ def _lp(manoeuvre, augmentation, settings, user):
         state_bounds=rows, slew_rate=min(slews) if slews else None)
 
 
-def _vertex_solution(lp, solution, started):
-    """The exact LP by HiGHS, when it reaches the target more closely (and the LPs tried).
-
-    At the same ``t_f`` first; where HiGHS finds the target out of reach there
-    (the interior-point answer was only almost feasible), at ``t_f`` raised
-    by 1e-6, 1e-5, 1e-4 and 1e-3 relative, the bracket widening with it.
-    """
-    tries = 0
-    for rise in (0.0, 1e-6, 1e-5, 1e-4, 1e-3):
-        left = started + get("design.max_seconds") - _time.perf_counter()
-        if left <= 0:
-            break
-        tries += 1
-        try:
-            vertex = lp.solve(solution.tf * (1 + rise), solution.num_samples, exact=True,
-                              solver="highs", time_limit=left)
-        except InfeasibleError:
-            continue
-        except SolverError:
-            break
-        if lp.final_error(vertex) < lp.final_error(solution):
-            return vertex, tries
-        break
-    return solution, tries
-
-
-def _result(manoeuvre, augmentation, lp, search, settings, started, lp_solves, cut_rounds,
+def _result(manoeuvre, augmentation, policy, search, settings, started, cut_rounds,
             constraints, objective, solver=None):
     """Equivalent input, verification and the :class:`DesignResult` of a search."""
-    N = settings.num_samples
+    N, lp = settings.num_samples, policy.lp
     solution = search.solution
-    fast_path = objective == "time" and not any(callable(c) for c in constraints)
-    if fast_path and lp.solver != "highs" and lp.final_error(solution) > RESOLVE_ABOVE:
+    if objective == "time" and not any(callable(c) for c in constraints):
         # (the cvxpy problems of callables and objectives are not the LP: left as solved)
-        solution, tries = _vertex_solution(lp, solution, started)
-        search.solution, search.tf = solution, solution.tf
-        lp_solves += tries
+        solution, tries = policy.vertex(solution)
+        if tries:
+            search.solution, search.tf = solution, solution.tf
+    lp_solves = policy.budget.used
     stuck, arriving, u_eq = _equivalent_input(manoeuvre, lp, solution, N)
     design_seconds = _time.perf_counter() - started
     time = np.linspace(0.0, search.tf, N + 1)
@@ -539,94 +485,19 @@ def _result(manoeuvre, augmentation, lp, search, settings, started, lp_solves, c
         velocity_epsilon=lp.velocity_floor, constraints=constraints, objective=objective)
 
 
-def _search(lp, manoeuvre, settings, started, callables=()):
-    """The minimum-time search with cuts (then with the cvxpy callables); refusals
-    name a too-coarse sampling."""
-    T, N = manoeuvre.time_scale, settings.num_samples
-    stuck_tolerance = _stuck_tolerance(manoeuvre)
-    budget, tf_max = settings.max_lp_solves, TF_MAX_FACTOR * T
-    deadline = started + get("design.max_seconds")
-    rtol = settings.tf_rtol
-
-    early_rounds = []
-    lp.inline_bound_cuts = (N, EARLY_CUT_BAND)
-
-    def cut_early(solution, n):
-        """Cuts of a reach solution on the design's grid enter the LP during the search."""
-        # only near the root: cuts of an input far from the minimum (its structure can
-        # differ, with restarts the design will not have) would constrain the LP for nothing
-        if n != N or len(early_rounds) >= MAX_CUT_ROUNDS or \
-                abs(solution.phi - 1.0) > EARLY_CUT_BAND:
-            return False
-        velocity, breakaway = find_cuts(lp, solution, stuck_tolerance)
-        bounds = _bound_cuts_of(lp, solution)
-        if not (velocity or breakaway or bounds):
-            return False
-        early_rounds.append(len(velocity) + len(breakaway) + len(bounds))
-        lp.add_cuts(N, solution.tf / N, velocity, breakaway, bounds)
-        return True
-
-    def lp_first(left=budget):
-        return minimum_time(lp, N, T, rtol=rtol, coarse_samples=get("design.coarse_samples"),
-                            max_lp_solves=left, tf_max=tf_max, deadline=deadline,
-                            on_solution=cut_early)
-
-    def lp_again(search, left):
-        # cuts only remove inputs: the lower end stays infeasible, and when the exact LP
-        # still solves at the upper end the bracket is unchanged (one LP, not a search)
-        try:
-            sol = lp.solve(search.tf, N, exact=True)
-        except (InfeasibleError, SolverError):
-            again = minimum_time(lp, N, search.tf, rtol=rtol, max_lp_solves=left - 1,
-                                 tf_max=tf_max, coarse=False, deadline=deadline,
-                                 lower=search.lower)
-            again.lp_solves += 1
-            return again
-        return MinimumTimeSearch(tf=search.tf, lower=search.lower, solution=sol, lp_solves=1,
-                                 history=search.history + [(N, search.tf, 1.0)])
-
-    def convex(search, left):
-        return convex_minimum_time(lp, N, manoeuvre, callables, search.lower, search.tf,
-                                   rtol=rtol, tf_max=tf_max, max_solves=left,
-                                   deadline=deadline)
-
-    def lp_path():
-        """The search with cuts; where it fails with breakaway rows in the LP, once more
-        with the body kept sliding at those samples (:meth:`RestToRestLP.keep_sliding`)."""
-        try:
-            return _with_cuts(lp, N, stuck_tolerance, lp_first, lp_again, budget)
-        except InfeasibleError as err:
-            used, cuts = lp.solve_count, lp.cuts.get(N)
-            if cuts is None or not cuts.breakaway or used >= budget:
-                raise
-            moved = lp.keep_sliding(N, SLIDING_SPEED * stuck_tolerance)
-            early_rounds.clear()
-            try:
-                search, solves, rounds = _with_cuts(lp, N, stuck_tolerance,
-                                                    lambda: lp_first(budget - used), lp_again,
-                                                    budget - used)
-            except InfeasibleError as again:
-                raise InfeasibleError(f"{err}; again with the body kept sliding at the "
-                                      f"{moved} samples where it could not break loose from "
-                                      f"stiction: {again}") from None
-            return search, solves + used, rounds
-
+def _search(cut_search, manoeuvre, callables=()):
+    """The minimum-time search with cuts (then with the cvxpy callables); refusals name a
+    too-coarse sampling."""
+    plant, N = manoeuvre.plant, cut_search.N
     try:
-        search, solves, rounds = lp_path()
-        rounds += len(early_rounds) + lp.inline_cut_rounds
-        if callables:
-            found = search
-            search, more, extra = _with_cuts(lp, N, stuck_tolerance,
-                                             lambda: convex(found, budget - solves), convex,
-                                             budget - solves)
-            solves, rounds = solves + more, rounds + extra
+        search = cut_search.run(manoeuvre, callables)
     except (InfeasibleError, SolverError) as err:
-        hint = _sampling_hint(manoeuvre.plant, T, N)
+        hint = _sampling_hint(plant, manoeuvre.time_scale, N)
         if hint:
             raise type(err)(f"{err}; {hint}") from None
         raise
-    _sampling_check(manoeuvre.plant, search.tf, N)
-    return search, solves, rounds
+    _sampling_check(plant, search.tf, N)
+    return search
 
 
 def _equivalent_input(manoeuvre, lp, solution, N):

@@ -42,12 +42,12 @@ fails any of this, or runs out of time, says why in ``message`` and keeps
 ``success=False``; the design's own verified pulses stay in ``design``.
 """
 
-import time
 
 import numpy as np
 from scipy.linalg import expm
 from scipy.optimize import OptimizeResult, least_squares, minimize
 
+from ._lp.budget import Budget, OutOfTime
 from .config import get
 from .exceptions import CtrlfricError
 from .io.export import html_table
@@ -153,24 +153,6 @@ class RefinedDesign(OptimizeResult):
     def __repr__(self):
         return (f"RefinedDesign(success={self.success}, method={self.method!r}, "
                 f"tf={self.tf:.9g}, residual={self.residual:.2e}, stopped={self.stopped!r})")
-
-
-class _OutOfTime(Exception):
-    """The refinement's time budget is spent."""
-
-
-class _Budget:
-    def __init__(self, seconds):
-        self.start = time.perf_counter()
-        self.limit = float(seconds)
-
-    @property
-    def elapsed(self):
-        return time.perf_counter() - self.start
-
-    def check(self):
-        if self.elapsed > self.limit:
-            raise _OutOfTime
 
 
 # ---- structure ---------------------------------------------------------------
@@ -363,7 +345,7 @@ def _newton(model, levels, d, tf_scale, budget, max_iter, tol):
     """Gauss-Newton on the terminal conditions (least-norm steps), durations kept >= 0."""
     it = 0
     for it in range(1, max_iter + 1):  # noqa: B007 - the count is returned
-        budget.check()
+        budget.check_time()
         r, J = model.residual(levels, d, tf_scale)
         if np.max(np.abs(r)) < tol:
             break
@@ -402,7 +384,7 @@ def _minimum_time(model, levels, d, tf_scale, budget, max_iter, friction):
     def terminal(x):  # SLSQP asks for the value and the Jacobian separately
         key = x.tobytes()
         if key not in last:
-            budget.check()
+            budget.check_time()
             last.clear()
             last[key] = model.residual(levels, x, tf_scale)
         return last[key]
@@ -468,7 +450,7 @@ def _shoot(result, structure, budget, max_iter, *, keep_tf):
         return np.r_[x, T - np.sum(x)] if keep_tf else np.asarray(x, float)
 
     def residual(x):
-        budget.check()  # a hard stop: one simulation at most after the budget is spent
+        budget.check_time()  # a hard stop: one simulation at most after the budget is spent
         d = full(x)
         late = max(0.0, -d[-1]) / T
         d[-1] = max(d[-1], 0.0)
@@ -493,7 +475,7 @@ def _shoot(result, structure, budget, max_iter, *, keep_tf):
         if now < SHOOTING_TOL or stalled:
             stopped[0] = "converged"
             raise StopIteration
-        if budget.elapsed > budget.limit:
+        if budget.expired():
             stopped[0] = "budget"
             raise StopIteration
 
@@ -505,7 +487,7 @@ def _shoot(result, structure, budget, max_iter, *, keep_tf):
                             callback=callback)
         if sol.status > 0:  # least_squares' own stopping test
             stopped[0] = "converged"
-    except _OutOfTime:
+    except OutOfTime:
         stopped[0] = "budget"
     stopped = stopped[0]
     if best["x"] is None:
@@ -612,7 +594,7 @@ def refine(result, method="auto", *, max_seconds=None, max_iter=50, tol=1e-12,
                             "design's box conditions have no exact switch-time equations")
     if method not in ("auto", "newton", "shooting"):
         raise CtrlfricError(f"method must be 'auto', 'newton' or 'shooting', got {method!r}")
-    budget = _Budget(get("refine.max_seconds", max_seconds))
+    budget = Budget(None, get("refine.max_seconds", max_seconds), what="the refinement")
     if not result.success:
         return _failed(result, "the design failed its own verification; there is nothing "
                        "verified to refine", "refused", method, budget)
@@ -626,8 +608,8 @@ def refine(result, method="auto", *, max_seconds=None, max_iter=50, tol=1e-12,
         if method == "newton":
             return _refine_linear(result, budget, max_iter, tol, dense_points)
         return _refine_shooting(result, budget, max_iter, dense_points)
-    except _OutOfTime:
-        return _failed(result, f"stopped by its budget of {budget.limit:g} s before a "
+    except OutOfTime:
+        return _failed(result, f"stopped by its budget of {budget.seconds:g} s before a "
                        "verified answer", "budget", method, budget)
 
 
@@ -672,6 +654,6 @@ def _refine_shooting(result, budget, max_iter, dense_points):
         if out.success or stopped == "budget":
             break
     if not best.success and best.stopped == "budget":
-        best.message = (f"stopped by its budget of {budget.limit:g} s: " + best.message)
+        best.message = (f"stopped by its budget of {budget.seconds:g} s: " + best.message)
     best.seconds = budget.elapsed
     return best

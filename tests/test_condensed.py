@@ -10,6 +10,7 @@ from scipy.linalg import expm
 from test_property import cases
 
 import ctrlfric as cf
+import ctrlfric._lp.backends.dual_simplex as simplex
 import ctrlfric._lp.condensed as condensed
 from ctrlfric._lp.cuts import find_bound_cuts
 from ctrlfric._lp.responses import impulse_responses
@@ -157,7 +158,7 @@ def test_stuck_and_sliding_designs_equal_the_banded_ones():
 
 
 def test_row_limit_hands_the_grid_over(monkeypatch):
-    monkeypatch.setattr(condensed, "MAX_ROW_FRACTION", 0.005)  # two rows at N = 400
+    monkeypatch.setattr(simplex, "MAX_ROW_FRACTION", 0.005)  # two rows at N = 400
     lp = _paper_lp(0.01, True, "auto")
     sol = lp.solve(0.2291, 400, exact=True)
     assert sol.backend == "clarabel" and 400 in lp._condensed.banded
@@ -172,12 +173,12 @@ def test_numerical_failure_hands_the_grid_over_for_good(monkeypatch, failure):
     # or its vertex, solved again, left the input bounds: the grid goes to the banded LP
     # at the first failure, not at every solve.  The failures are forced here
     if failure == "iteration limit":
-        monkeypatch.setattr(condensed, "ITERATION_LIMIT", 0.01)  # a few pivots
+        monkeypatch.setattr(simplex, "ITERATION_LIMIT", 0.01)  # a few pivots
     else:
-        monkeypatch.setattr(condensed, "_refine", lambda *args: None)
+        monkeypatch.setattr(simplex, "_refine", lambda *args: None)
     loads = []
-    load = condensed._load
-    monkeypatch.setattr(condensed, "_load", lambda *a: loads.append(1) or load(*a))
+    load = simplex._load
+    monkeypatch.setattr(simplex, "_load", lambda *a: loads.append(1) or load(*a))
     lp = _paper_lp(0.01, True, "auto")
     sol = lp.solve(0.2291, 400, exact=True)
     assert sol.backend == "clarabel" and 400 in lp._condensed.banded and len(loads) == 1
@@ -226,7 +227,7 @@ def test_random_chains_condensed_equals_banded(case, factor):
     # are dropped, as the banded LP drops them; a sensitivity's then misses by up to that)
     kept = auto._condensed.rows(tf, N, [])[2]
     achieved = [_achieved_reach(lp, sol, tf, N, kept) for lp, sol in ((auto, a), (banded, b))]
-    As, power, growth = auto._scaled_model(tf, N)[0], np.eye(auto.plant.nstates), 1.0
+    As, power, growth = auto.scaled_model(tf, N)[0], np.eye(auto.plant.nstates), 1.0
     for _ in range(N):
         power = As @ power
         growth = max(growth, np.abs(power).sum(axis=1).max())

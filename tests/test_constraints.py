@@ -218,14 +218,14 @@ def test_fixed_time_below_the_minimum_is_infeasible(free):
 def test_cuts_during_the_search_give_the_minimum_of_cuts_after_it(free, monkeypatch):
     """Cuts taken from reach solutions during the search (the fast path) and cuts taken
     only from certified solutions (the search started again) bracket the same minimum."""
-    import ctrlfric.design as design
+    import ctrlfric._lp.rounds as rounds
 
     stretch = np.abs(free.states[1] - free.states[0]).max()
     limits = [cf.deflection_limit(0, 1, 0.6 * stretch)]
     target = cf.rigid_translation(EX.sys, 0.01)
     kw = dict(umax=EX.umax, friction=EX.friction, num_samples=200, constraints=limits)
     early = cf.design_rest_to_rest(EX.sys, target, **kw)
-    monkeypatch.setattr(design, "EARLY_CUT_BAND", -1.0)      # never during the search
+    monkeypatch.setattr(rounds, "EARLY_CUT_BAND", -1.0)      # never during the search
     late = cf.design_rest_to_rest(EX.sys, target, **kw)
     assert early.success and late.success and early.cut_rounds >= 1
     assert early.tf_certified and late.tf_certified

@@ -96,8 +96,7 @@ print(answer_1)
 
 # %%
 # answer check
-assert answer_1 == cf.equivalent_control(np.array([u]), np.array([True]),
-                                         friction.static, friction.coulomb)[0]
+assert answer_1 == cf.equivalent_control(np.array([u]), np.array([True]), friction)[0]
 
 # %% [markdown]
 # ### Exercise 2: where the motor must hold the body

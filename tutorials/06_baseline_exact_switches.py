@@ -47,7 +47,7 @@ import numpy as np
 import ctrlfric as cf
 
 ex = cf.paper.two_mass_example()
-pulse = cf.rigid_body_pulse(0.001, mass=180.0, coulomb=111.0, force=500.0)
+pulse = cf.rigid_body_pulse(0.001, mass=180.0, friction=ex.friction, umax=500.0)
 print(f"t_p = {pulse.durations[0]:.5f} s; the rigid body stops at {pulse.tf:.5f} s")
 
 # %% [markdown]

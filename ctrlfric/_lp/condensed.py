@@ -1,4 +1,4 @@
-"""The sampled LP in the paper's condensed form, solved by a warm-started dual simplex.
+"""The sampled LP in the paper's condensed form, in blocks, its sample rows generated.
 
 The paper eliminates the states (Eqs. 7 and 12): with ``z_k = sum_{j<k}
 A_d^(k-1-j) B_d w_j + q_k`` every condition on the states is a row over the
@@ -13,64 +13,27 @@ phase holds the velocity at its floor for hundreds of samples).
 The conditions at every sample (the velocity floor of Eq. 10, the user's
 state bounds) are *generated*: the LP starts with the rows that were in play
 at the last final time on the same grid (on a new grid, the images of the
-coarser grid's), the inputs are propagated, and the rows they violate are
-added, until none is.  A relaxation's optimum that meets every row is the
-optimum of the whole LP, and a relaxation's reach value bounds the whole
-LP's from above, so a final time it rejects is rejected by the whole LP too.
-Where the design asks for it (``RestToRestLP.inline_bound_cuts``), the
-state-bound points *between* the samples that a relaxation passes
-(:func:`ctrlfric._lp.cuts.bound_cuts`) join in the same way, as cut rows
-of the grid: near the minimum time only, since their active set shifts with
-``t_f`` and every shift costs a pivot per interval of an active arc.
-HiGHS's dual simplex (:mod:`highspy`) solves each LP warm from the basis of
-the previous LP on the same grid: a few milliseconds at ``N = 400`` against
-the banded interior-point LP's 10 to 25 (:mod:`ctrlfric._lp.sampled`), which remains
-the fallback (:meth:`CondensedLP.solve` returns None) when the simplex
-fails or calls the LP infeasible, its vertex leaves the bounds, or more
-than ``MAX_ROW_FRACTION`` of the sample rows are in play.  All but an
-infeasible claim hand the grid over for good: on a fine grid with a state
-bound held at every sample of an arc, the bases are ill-conditioned at
-every ``t_f`` (N = 1600, limits at half the free peaks: HiGHS stopped with
-status 'Unknown' after 0.5 s each time, or its refined vertex left the
-bounds).
-
-The solution is a vertex, and the basic columns are solved once more from
-the rows themselves, so the inputs, propagated through the LP's discrete
-model, meet the rows to rounding: the final-state error of a design is
-3e-14 to 1.4e-13 of the move length on the paper's designs (the simplex's
-own tolerance, 1e-10 on the scaled rows, is the smallest HiGHS accepts).
-On a chain whose sampled model grows a state by ``g = max_k |A_d^k|``
-(scaled), rounding grows by ``g`` too.
+coarser grid's), and the rows the solution violates are added until none is
+(:mod:`ctrlfric._lp.backends.dual_simplex`, which solves this form; the
+:class:`CondensedLP` keeps, per grid, the rows in play, the last basis and
+whether the grid was handed to the banded form).
 
 The derivative ``dphi/dt_f`` of the reach value comes from the row duals
 (envelope theorem): with the solution fixed, every row's state is written
 again from its knot with the model at ``t_f (1 + 1e-7)`` and the row
-activities are differenced.
+activities are differenced (:meth:`CondensedLP.drift`).  On a chain whose
+sampled model grows a state by ``g = max_k |A_d^k|`` (scaled), rounding grows
+by ``g`` too.
 """
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.linalg import splu
 
-from .backends import HIGHS_MIN_TOL
 from .cuts import bound_cuts
 from .responses import condensed_final_response, impulse_responses
 
 __all__ = ["CondensedLP", "block_length"]
 
-#: rows in play above which a grid is handed to the banded interior-point LP, as a
-#: fraction of the sample rows there are (N - 1 of every kind: the velocity floor, each
-#: state bound).  Rows hold at most K + n entries, so even all of them keep the simplex
-#: faster than the banded LP (1089 floor rows at N = 1600: 0.27 s against 0.39 s)
-MAX_ROW_FRACTION = 1.0
-#: rounds of row generation in one solve before the grid is handed over (sample rows
-#: and, near the minimum time, state-bound cuts: 7 rounds at most on bench_constraints)
-MAX_GENERATION_ROUNDS = 16
-#: simplex pivots per column and row of a loaded LP above which HiGHS stops (and the
-#: grid goes to the banded LP): 1.0 at most on bench_constraints, N = 200 to 1600
-ITERATION_LIMIT = 4
-#: relative step in t_f of the derivative's difference (as RestToRestLP's)
-DERIVATIVE_STEP = 1e-7
 
 
 def block_length(N):
@@ -93,7 +56,7 @@ class _Model:
     """
 
     def __init__(self, lp, tf, N, K):
-        As, Bs, bias = lp._scaled_model(tf, N)
+        As, Bs, bias = lp.scaled_model(tf, N)
         self._model = As, Bs, bias
         self.z0 = lp.x0 / lp.state_scale
         n = As.shape[0]
@@ -206,7 +169,7 @@ class CondensedLP:
         #: and b >= 0 state bound b
         self.working = {}
         #: per N: (column status, row status by row key, basic count) of the last basis
-        self._basis = {}
+        self.bases = {}
         #: grids handed to the banded LP
         self.banded = set()
 
@@ -329,7 +292,7 @@ class CondensedLP:
     def _sample_table(self, keys):
         """Samples, state coefficients, lower and upper bounds of the rows ``keys``."""
         keys = np.asarray(keys, int).reshape(-1, 2)
-        kinds = self._sample_kinds()
+        kinds = self.sample_kinds()
         which = np.searchsorted(kinds, keys[:, 0])
         coef, lower, upper = (np.array(column)[which] for column in
                               zip(*(self._sample_row(kind) for kind in kinds), strict=True))
@@ -348,7 +311,7 @@ class CondensedLP:
         r = lp.bound_scale(kind)
         return cb * lp.state_scale / r, lo / r, hi / r
 
-    def _sample_kinds(self):
+    def sample_kinds(self):
         return ([-1] if self.lp.frictional else []) + list(range(len(self.lp.state_bounds)))
 
     def _final_rows(self, model, N):
@@ -358,7 +321,7 @@ class CondensedLP:
             return np.arange(lp.fixed_final.size)
         return lp.kept_final_rows(*model.final_response(lp.fixed_final))
 
-    def _columns(self, N, exact):
+    def columns(self, N, exact):
         """Cost and bounds: scaled inputs (Eqs. 11, 13, 16), knots, alpha, sigma."""
         lp = self.lp
         _, _, ia, isg, ncol = self.layout(N)
@@ -377,39 +340,7 @@ class CondensedLP:
         return c, lb, ub
 
     # ------------------------------------------------------------------
-    def _seed(self, N):
-        """Rows in play on a new grid ``N``: the images of the next coarser grid's
-        rows that are active in its last basis.
-
-        A row at coarse sample ``k`` maps to the nearest fine sample, and a run
-        of consecutive coarse rows to the whole fine run between them (a stuck
-        or touching phase keeps its length in time).  Rows in play there but
-        inactive (a limit touched at some other t_f) are left to be generated
-        again: on bench_constraints they made the first fine LP up to twice as
-        large.  A coarser grid handed to the banded LP hands this one over too
-        (returns None).
-        """
-        coarser = [n for n in set(self.working) | self.banded if n < N]
-        if not coarser:
-            return set()
-        Nc = max(coarser)
-        if Nc in self.banded:
-            return None
-        rows, ratio = self.working[Nc], N / Nc
-        basis = self._basis.get(Nc)
-        if basis is not None:  # the rows active in its last basis (inactive ones only bloat)
-            import highspy
-
-            basic = highspy.HighsBasisStatus.kBasic
-            rows = {key for key in rows if basis[1].get(("sample",) + key, basic) != basic}
-        seed = set()
-        for kind, k in rows:
-            first = int(round(k * ratio))
-            last = int(round((k + 1) * ratio)) if (kind, k + 1) in rows else first
-            seed.update((kind, j) for j in range(max(first, 1), min(last, N - 1) + 1))
-        return seed
-
-    def _bound_cuts(self, x, z, tf, N, tol, exact):
+    def bound_cuts_of(self, x, z, tf, N, tol, exact):
         """State-bound points between the samples that the relaxation ``x`` (columns;
         ``z`` its scaled states) passes (:func:`ctrlfric._lp.cuts.bound_cuts`),
         where :attr:`RestToRestLP.inline_bound_cuts` asks for them.
@@ -434,126 +365,14 @@ class CondensedLP:
         by more than ``tol``."""
         play = self.working.setdefault(N, set())
         found = []
-        for kind in self._sample_kinds():
+        for kind in self.sample_kinds():
             s, lo, hi = self._sample_row(kind)
             values = s @ z[:, 1:N]
             bad = np.flatnonzero((values < lo - tol) | (values > hi + tol)) + 1
             found += [(kind, int(k)) for k in bad if (kind, int(k)) not in play]
         return found
 
-    def solve(self, tf, N, exact=False, derivative=False, time_limit=None):
-        """Solve the condensed LP at ``tf`` with row generation.
-
-        Returns
-        -------
-        (status, w, alpha, sigma, z, iterations, dphi_dtf, bounds_checked) or None
-            ``status`` 'optimal'; ``w`` the scaled inputs; ``z`` the scaled
-            states at the samples (propagated from ``w``); ``dphi_dtf`` when
-            asked for (reach form); ``bounds_checked``: the state bounds were
-            checked between the samples on this solution (before its vertex
-            was solved again, which moves it by rounding) and hold.  None when
-            the banded LP is to answer: HiGHS found the LP infeasible or
-            failed, its vertex left the bounds, or too many rows are in play
-            (the grid is then handed over for good).
-        """
-        import highspy
-
-        if N in self.banded:
-            return None
-        limit = MAX_ROW_FRACTION * (N - 1) * len(self._sample_kinds())
-        if N not in self.working:
-            seed = self._seed(N)
-            if seed is None or len(seed) > limit:
-                self.banded.add(N)
-                return None
-            self.working[N] = seed
-        lp = self.lp
-        tol = max(lp.exact_tol if exact else lp.tol, HIGHS_MIN_TOL)
-        play = self.working[N]
-        keys = sorted(play)
-        (A, const, lower, upper), row_keys, used, model = self.rows(tf, N, keys)
-        _, _, ia, isg, ncol = self.layout(N)
-        c, lb, ub = self._columns(N, exact)
-        h = _load(A, const, lower, upper, c, lb, ub, tol, time_limit)
-        # a run from scratch is one that neither starts from a basis nor has rows added
-        cold = not self._warm_start(h, N, row_keys, lb, ub)
-        iterations = 0
-        for _ in range(MAX_GENERATION_ROUNDS):
-            h.run()
-            iterations += int(h.getInfo().simplex_iteration_count)
-            status = h.getModelStatus()
-            if status not in (highspy.HighsModelStatus.kOptimal,
-                              highspy.HighsModelStatus.kInfeasible) and not cold:
-                # HiGHS gave up from the warm basis (status 'Unknown' seen after rows were
-                # added on a badly scaled chain): once more from scratch with these rows
-                cold = True
-                h = _load(A, const, lower, upper, c, lb, ub, tol, time_limit)
-                h.run()
-                iterations += int(h.getInfo().simplex_iteration_count)
-                status = h.getModelStatus()
-            if status == highspy.HighsModelStatus.kInfeasible:
-                # an infeasible claim is rare (the rows are elastic but for the sample
-                # rows) and HiGHS was seen to make it wrongly on an ill-conditioned chain
-                # (a six-mass chain the reference LP solves): the banded LP decides
-                return None
-            if status != highspy.HighsModelStatus.kOptimal:
-                # numerical failure from scratch, or the iteration limit: this grid's
-                # bases are ill-conditioned (a state bound of relative degree 3 held at
-                # every sample of N = 1600, whose sampled inverse grows by 3.7 a sample:
-                # 0.5 s a failed solve, an exact one ran 49,000 pivots): banded for good
-                self.banded.add(N)
-                return None
-            cold = False  # rows are added below: a failure after them is retried
-            x = np.asarray(h.getSolution().col_value)
-            z = model.states(x[:N])
-            new = self.violated(z, N, tol)
-            cuts = self._bound_cuts(x, z, tf, N, tol, exact)
-            checked, cuts = cuts is not None, cuts or []
-            if not (new or cuts):
-                break
-            if len(play) + len(new) > limit:
-                self.banded.add(N)
-                return None
-            added = []
-            if new:
-                play.update(new)
-                added.append((self.sample_rows(new, model, N), [("sample",) + k for k in new]))
-            if cuts:  # cuts only remove inputs: the LP's earlier answers stay bounds
-                lp.add_cuts(N, tf / N, bounds=cuts)
-                lp.inline_cut_rounds += 1
-                *terms, names = lp.bound_cut_terms(tf, N, cuts)
-                added.append((self.cut_rows(model, N, *terms), [("cut",) + k for k in names]))
-            for (r, cc, v, cn, lo, hi), new_keys in added:
-                m = len(new_keys)
-                lo, hi = (np.broadcast_to(np.asarray(b, float), (m,)) for b in (lo, hi))
-                block = sp.csr_matrix((v, (r, cc)), shape=(m, ncol))
-                h.addRows(m, lo - cn, hi - cn, block.nnz, block.indptr[:-1], block.indices,
-                          block.data)
-                row_keys += new_keys
-                A = sp.vstack([A, block], format="csr")
-                const, lower, upper = np.r_[const, cn], np.r_[lower, lo], np.r_[upper, hi]
-        else:
-            self.banded.add(N)
-            return None
-        basis = h.getBasis()
-        self._keep_basis(basis, N, row_keys)
-        # the rows met to rounding: the continuity rows, held to the simplex's tolerance,
-        # would otherwise let the knots drift from the propagated inputs (1e-7 seen).  A
-        # basis whose vertex leaves the bounds was accepted by HiGHS only within its
-        # tolerance (an ill-conditioned chain, 6e-4 seen): the banded LP answers instead
-        x = _refine(basis, A, const, lower, upper, x, lb, ub, tol)
-        if x is None:  # so will the bases at the next t_f be: banded for good
-            self.banded.add(N)
-            return None
-        z = model.states(x[:N])
-        dphi = None
-        if derivative and not exact:
-            y = np.asarray(h.getSolution().row_dual)
-            step = DERIVATIVE_STEP * tf
-            dphi = float(y @ self._drift(tf, step, N, x, model, row_keys)) / step
-        return "optimal", x[:N], x[ia], x[isg], z, iterations, dphi, checked
-
-    def _drift(self, tf, step, N, x, model, row_keys):
+    def drift(self, tf, step, N, x, model, row_keys):
         """Change of every row's activity (rows in the order of ``row_keys``) when
         ``t_f`` moves by ``step`` with the columns ``x`` fixed: each row's state written
         from its knot, as the row does, with the model at both times."""
@@ -595,166 +414,3 @@ class CondensedLP:
             samples, coef, _, _ = self._sample_table([row_keys[i][1:] for i in where["sample"]])
             out[where["sample"]] = change(samples, coef)
         return out  # slew rows: inputs only, no change
-
-    def _keep_basis(self, basis, N, row_keys):
-        import highspy
-
-        cols, rows = list(basis.col_status), list(basis.row_status)
-        kBasic = highspy.HighsBasisStatus.kBasic
-        basic = cols.count(kBasic) + rows.count(kBasic)
-        self._basis[N] = (cols, dict(zip(row_keys, rows, strict=True)), basic)
-
-    def _warm_start(self, h, N, row_keys, lb, ub):
-        """Start from the last basis on grid ``N`` (rows new since then basic); True
-        where it did."""
-        import highspy
-
-        prior = self._basis.get(N)
-        if prior is None:
-            return False
-        status = highspy.HighsBasisStatus
-        cols, rows, basic = prior
-        row_status = [rows.get(key, status.kBasic) for key in row_keys]
-        kept = sum(key in rows for key in row_keys)
-        new_rows = len(row_keys) - kept
-        if kept != len(rows) or basic + new_rows != len(row_keys):
-            # rows dropped since (the final conditions kept changed, or breakaway rows
-            # became sliding ones): cold
-            return False
-        # a row keeps its kind of bounds, an input its box: only alpha's change (free in
-        # the reach form, fixed at 1 in the exact one)
-        col_status = list(cols)
-        ia = self.layout(N)[2]
-        col_status[ia] = _nonbasic_at(col_status[ia], lb[ia], ub[ia])
-        basis = highspy.HighsBasis()
-        basis.col_status, basis.row_status = col_status, row_status
-        basis.valid = True
-        h.setBasis(basis)
-        return True
-
-
-def _load(A, const, lower, upper, c, lb, ub, tol, time_limit):
-    """A HiGHS instance holding ``min c.x`` over ``lower <= A x + const <= upper`` and
-    ``lb <= x <= ub`` (no presolve, no scaling: the rows are scaled already)."""
-    h = _highs()
-    h.setOptionValue("presolve", "off")
-    h.setOptionValue("threads", 1)  # sweeps run designs in parallel processes
-    h.setOptionValue("simplex_scale_strategy", 0)
-    # Devex pricing: on the constrained designs of bench_constraints it takes 10-25 % less
-    # simplex time than HiGHS's default choice (steepest edge), the same on the paper's
-    h.setOptionValue("simplex_dual_edge_weight_strategy", 1)
-    # a struggling simplex stops instead of running on (49,000 pivots, 18 s, seen on an
-    # ill-conditioned grid): no solve on bench_constraints takes more than 1.0 a column
-    # and row
-    h.setOptionValue("simplex_iteration_limit", int(ITERATION_LIMIT * (c.size + A.shape[0])))
-    h.setOptionValue("primal_feasibility_tolerance", tol)
-    h.setOptionValue("dual_feasibility_tolerance", tol)
-    if time_limit is not None:
-        h.setOptionValue("time_limit", float(time_limit))
-    _pass_model(h, A, lower - const, upper - const, c, lb, ub)
-    return h
-
-
-def _pass_model(h, A, row_lower, row_upper, c, lb, ub):
-    """Hand HiGHS the LP as arrays: 0.35 ms at N = 400, where filling a ``HighsLp``
-    field by field costs 1.4 ms (that is the fallback)."""
-    import highspy
-
-    rowwise = highspy.MatrixFormat.kRowwise
-    try:
-        status = h.passModel(c.size, A.shape[0], A.nnz, int(rowwise),
-                             int(highspy.ObjSense.kMinimize), 0.0, c, lb, ub, row_lower,
-                             row_upper, A.indptr, A.indices, A.data, np.zeros(c.size, np.int32))
-        if status == highspy.HighsStatus.kOk:
-            return
-    except TypeError:  # a highspy without the array form
-        pass
-    model = highspy.HighsLp()
-    model.num_col_, model.num_row_ = c.size, A.shape[0]
-    model.col_cost_, model.col_lower_, model.col_upper_ = c, lb, ub
-    model.row_lower_, model.row_upper_ = row_lower, row_upper
-    model.a_matrix_.format_ = rowwise
-    model.a_matrix_.start_ = A.indptr
-    model.a_matrix_.index_ = A.indices
-    model.a_matrix_.value_ = A.data
-    h.passModel(model)
-
-
-def _refine(basis, A, const, lower, upper, x, lb, ub, tol):
-    """The vertex of HiGHS's final basis, solved again from the rows themselves.
-
-    HiGHS updates its primal values through the pivots and accepts them
-    within its feasibility tolerance (at ``N`` in the thousands a final
-    row was seen 9e-10 off).  The vertex is where the nonbasic rows sit on
-    their bounds and the nonbasic columns on theirs: one sparse solve for
-    the basic columns puts the rows there to rounding.  The step is kept
-    only where it stays within the bounds.
-
-    Returns
-    -------
-    ndarray or None
-        The refined columns; None when the basis's vertex is singular or
-        leaves the bounds (HiGHS's answer holds only within its tolerance).
-    """
-    import highspy
-
-    status = highspy.HighsBasisStatus
-    col_status = np.array([int(s) for s in basis.col_status])
-    row_status = np.array([int(s) for s in basis.row_status])
-    cols = np.flatnonzero(col_status == int(status.kBasic))
-    at_lower = row_status == int(status.kLower)
-    at_upper = row_status == int(status.kUpper)
-    rows = np.flatnonzero(at_lower | at_upper)
-    if not (cols.size and rows.size):
-        return x  # a vertex of bounds alone: nothing to solve
-    if cols.size != rows.size:
-        return None
-    target = np.where(at_lower[rows], lower[rows], upper[rows])
-    residual = target - (A[rows] @ x + const[rows])
-    try:
-        step = splu(sp.csc_matrix(A[rows][:, cols])).solve(residual)
-    except RuntimeError:  # singular
-        return None
-    refined = x.copy()
-    refined[cols] += step
-    fixed = lb == ub
-    refined[fixed] = lb[fixed]
-    if not np.all(np.isfinite(refined)) or np.any(refined < lb - tol) or \
-            np.any(refined > ub + tol):
-        return None
-    return refined
-
-
-def _highs():
-    """A silent HiGHS instance.
-
-    The core object of :mod:`highspy`, without the Python wrapper's callback
-    machinery: the wrapper prints HiGHS's banner on stdout the first time
-    (at the C level, past any redirection), which would land in a user's
-    notebook or CLI output.
-    """
-    try:
-        from highspy._core import _Highs as Highs
-    except ImportError:  # a highspy without that layout: its public class
-        from highspy import Highs
-    h = Highs()
-    h.setOptionValue("output_flag", False)
-    return h
-
-
-def _nonbasic_at(state, lower, upper):
-    """A basis status made consistent with the bounds (a nonbasic one at a finite bound)."""
-    import highspy
-
-    status = highspy.HighsBasisStatus
-    if state == status.kBasic:
-        return state
-    if state == status.kUpper and np.isfinite(upper):
-        return state
-    if state == status.kLower and np.isfinite(lower):
-        return state
-    if np.isfinite(lower):
-        return status.kLower
-    if np.isfinite(upper):
-        return status.kUpper
-    return status.kZero

@@ -1,8 +1,9 @@
-"""The sampled LP as a cvxpy problem: user constraints and other objectives.
+"""The minimum time with the user's constraint callables, through cvxpy.
 
-The fast path solves the LP of :mod:`ctrlfric._lp.sampled` directly.  This module
-writes the same exact LP (every row, scaling and cut included) as a
-:mod:`cvxpy` problem over its variables, adds what the LP cannot hold:
+The fast path solves the LP of :mod:`ctrlfric._lp.sampled` directly.  The
+cvxpy backend (:mod:`ctrlfric._lp.backends.cvx`) writes the same exact LP
+(every row, scaling and cut included) as a :mod:`cvxpy` problem over its
+variables and adds what the LP cannot hold:
 
 * callables ``f(x, u, t) -> list of cvxpy.Constraint`` on the sampled
   trajectory (:mod:`ctrlfric.model.constraints`), in physical units and the user's
@@ -17,14 +18,11 @@ compiles the problem anew for every ``t_f``: about 0.1 to 0.5 s per solve at
 ``tf_rtol = 1e-7``) takes seconds where the fast path takes a tenth of one.
 """
 
-import time as _time
-import warnings
-
-import cvxpy as cp
 import numpy as np
-import scipy.sparse as sp
 
-from ..exceptions import CtrlfricError, InfeasibleError, SolverError
+from ..exceptions import InfeasibleError
+from .backends import cvx
+from .outcome import INFEASIBLE
 from .search import MinimumTimeSearch
 
 __all__ = ["OBJECTIVES", "solve_convex", "convex_minimum_time"]
@@ -33,45 +31,9 @@ __all__ = ["OBJECTIVES", "solve_convex", "convex_minimum_time"]
 OBJECTIVES = ("fuel", "peak", "energy")
 
 
-def _trajectory(lp, manoeuvre, v, N):
-    """States ``x`` (physical, user's direction, shape (n, N + 1)) and inputs ``u`` as
-    affine expressions of the LP's variables ``v``."""
-    n = manoeuvre.plant.nstates
-    V = lp.tracked
-    if not np.isin(np.arange(n), V).all():
-        raise CtrlfricError("constraints on the trajectory need every physical state as an "
-                            "LP variable; this plant has states the LP condenses")
-    nv, nz = V.size, V.size * N
-    d, D = manoeuvre.direction, lp.state_scale
-    position = np.searchsorted(V, np.arange(n))
-    rows = np.concatenate([np.arange(n) + n * k for k in range(1, N + 1)])
-    cols = np.concatenate([(k - 1) * nv + position for k in range(1, N + 1)])
-    vals = np.tile(d * D[:n], N)
-    P = sp.csr_matrix((vals, (rows, cols)), shape=(n * (N + 1), v.shape[0]))
-    q = np.zeros(n * (N + 1))
-    q[:n] = manoeuvre.initial_state
-    x = cp.reshape(P @ v + q, (n, N + 1), order="F")
-    u = d * lp.input_scale * v[nz:nz + N]
-    return x, u
-
-
 def solve_convex(lp, tf, N, manoeuvre, callables=(), objective=None, solver=None):
-    """Solve the exact LP at ``tf`` through cvxpy, with callables and an objective.
-
-    Parameters
-    ----------
-    lp : RestToRestLP
-    tf : float
-    N : int
-    manoeuvre : Manoeuvre
-    callables : sequence of callable, optional
-        ``f(x, u, t) -> list of cvxpy.Constraint``.
-    objective : {None, 'fuel', 'peak', 'energy'}
-        None: the exact LP's own (smallest slack ``sigma``, the target reached
-        when it is 0); otherwise the target is reached exactly
-        (``sigma = 0``) and the objective is minimised.
-    solver : str, optional
-        A cvxpy solver name (default Clarabel).
+    """The exact LP at ``tf`` through cvxpy (:func:`ctrlfric._lp.backends.cvx.solve`), as
+    a solution or the package's exception.
 
     Returns
     -------
@@ -86,53 +48,12 @@ def solve_convex(lp, tf, N, manoeuvre, callables=(), objective=None, solver=None
     CtrlfricError
         A callable returned something that is not a list of cvxpy constraints.
     """
-    data = lp.build(tf, N, exact=True)
-    v = cp.Variable(data.c.size)
-    nz = lp.tracked.size * N
-    cons = [data.A_eq @ v == data.b_eq]
-    if data.A_ub.shape[0]:
-        cons.append(data.A_ub @ v <= data.b_ub)
-    for bound, side in ((data.lb, 1.0), (data.ub, -1.0)):
-        idx = np.flatnonzero(np.isfinite(bound))
-        cons.append(side * v[idx] >= side * bound[idx])
-    if callables:
-        x, u = _trajectory(lp, manoeuvre, v, N)
-        t = np.linspace(0.0, tf, N + 1)
-        for f in callables:
-            extra = f(x, u, t)
-            extra = [extra] if isinstance(extra, cp.constraints.constraint.Constraint) else extra
-            if not all(isinstance(c, cp.constraints.constraint.Constraint) for c in extra):
-                raise CtrlfricError(f"the constraint callable {f!r} must return cvxpy "
-                                    "constraints (a list of them), e.g. [x[0] <= 0.1]")
-            cons += list(extra)
-    sigma, w = v[nz + N + 1], v[nz:nz + N]
-    if objective is None:
-        goal = cp.Minimize(sigma)
-    else:
-        cons.append(sigma == 0)
-        goal = cp.Minimize({"fuel": cp.sum(cp.abs(w)), "peak": cp.max(cp.abs(w)),
-                            "energy": cp.sum_squares(w)}[objective])
-    problem = cp.Problem(goal, cons)
-    options = {} if solver not in (None, cp.CLARABEL) else {
-        "solver": cp.CLARABEL, "tol_feas": lp.exact_tol, "tol_gap_abs": lp.exact_tol,
-        "tol_gap_rel": lp.exact_tol, "max_iter": 200}
-    try:
-        with warnings.catch_warnings():  # an inaccurate solution is judged by the verification
-            warnings.filterwarnings("ignore", message="Solution may be inaccurate")
-            problem.solve(**({"solver": solver} | options))
-    except cp.error.SolverError as err:
-        raise SolverError(f"cvxpy's solver failed at t_f = {tf:.6g} s: {err}") from None
-    status = problem.status
-    if status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
-        raise InfeasibleError(f"no input reaches the target at t_f = {tf:.6g} s with N = {N} "
-                              "and every constraint (cvxpy: infeasible)")
-    if status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) or v.value is None:
-        raise SolverError(f"cvxpy's solver failed at t_f = {tf:.6g} s: status {status}")
-    return lp.solution(np.asarray(v.value), tf, N, True, f"cvxpy: {status}")
+    return cvx.solve(lp, tf, N, manoeuvre=manoeuvre, callables=callables, objective=objective,
+                     solver=solver).result()
 
 
-def convex_minimum_time(lp, N, manoeuvre, callables, lower, start, *, rtol, tf_max,
-                        max_solves, deadline=None, solver=None):
+def convex_minimum_time(lp, N, manoeuvre, callables, lower, start, *, rtol, tf_max, budget,
+                        solver=None):
     """Smallest ``t_f`` at which the exact problem with the callables is feasible.
 
     ``lower`` (a time at which the LP without the callables is infeasible) is a
@@ -140,6 +61,19 @@ def convex_minimum_time(lp, N, manoeuvre, callables, lower, start, *, rtol, tf_m
     ``start`` (the LP's own minimum time), grows ``t_f`` by 25 % steps to a
     feasible time, then bisects (geometrically) until the bracket is within
     ``rtol``.
+
+    Parameters
+    ----------
+    lp : RestToRestLP
+    N : int
+    manoeuvre : Manoeuvre
+    callables : sequence of callable
+    lower, start : float
+    rtol, tf_max : float
+    budget : Budget
+        The design's budget of solves and seconds (each cvxpy solve spends one).
+    solver : str, optional
+        A cvxpy solver name.
 
     Returns
     -------
@@ -150,24 +84,18 @@ def convex_minimum_time(lp, N, manoeuvre, callables, lower, start, *, rtol, tf_m
     InfeasibleError
         No feasible ``t_f`` up to ``tf_max``, or the budget ran out first.
     SolverError
-        The solver failed, or ``deadline`` passed.
+        The solver failed, or the time ran out.
     """
     history = []
 
     def feasible(tf):
-        if len(history) >= max_solves:
-            raise InfeasibleError(f"the minimum-time search with constraint callables used "
-                                  f"its budget of {max_solves} solves; raise max_lp_solves")
-        if deadline is not None and _time.perf_counter() > deadline:
-            raise SolverError("the minimum-time search with constraint callables stopped at "
-                              "its time limit (ctrlfric.config 'design.max_seconds')")
-        try:
-            sol = solve_convex(lp, tf, N, manoeuvre, callables, solver=solver)
-        except InfeasibleError:
+        budget.spend()
+        out = cvx.solve(lp, tf, N, manoeuvre=manoeuvre, callables=callables, solver=solver)
+        if out.status == INFEASIBLE:
             history.append((N, tf, None))
             return None
         history.append((N, tf, 1.0))
-        return sol
+        return out.result()
 
     lo, hi = lower, start
     best = feasible(hi)

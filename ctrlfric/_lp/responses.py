@@ -7,7 +7,12 @@ imply.
 
 import numpy as np
 
-__all__ = ["propagate", "impulse_responses", "condensed_final_response", "implied_rows"]
+__all__ = ["propagate", "impulse_responses", "condensed_final_response", "implied_rows",
+           "DERIVATIVE_STEP"]
+
+#: relative step in t_f of the forward difference that gives ``dphi/dt_f`` from the rows
+#: (both LP forms: the banded LP's matrices, the condensed LP's row activities)
+DERIVATIVE_STEP = 1e-7
 
 
 def impulse_responses(A, v, count):

@@ -60,14 +60,16 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.linalg import expm
 
-from ..exceptions import InfeasibleError, SolverError
+from ..exceptions import InfeasibleError
 from ..model.augmentation import NoAugmentation
 from ..model.intersample import IntersampleGrid, points_per_interval
 from ..model.manoeuvre import input_span
-from .backends import LinearProgram, SolverCache, solve_lp
+from .backends.standard_form import LinearProgram, SolverCache
 from .condensed import CondensedLP
 from .cuts import CutSet
-from .responses import condensed_final_response, implied_rows, propagate
+from .outcome import INFEASIBLE, SOLVED, SolveOutcome
+from .policy import attempt
+from .responses import DERIVATIVE_STEP, condensed_final_response, implied_rows, propagate
 
 __all__ = ["RestToRestLP", "SampledSolution", "condensed_final_response", "implied_rows",
            "propagate"]
@@ -77,8 +79,6 @@ ELASTIC_PENALTY = 1e3
 #: interior-point method's accuracy floor on badly scaled chains (slacks of 1e-8 seen),
 #: and its solution is checked independently to 1e-6 (ctrlfric.simulation.verify)
 EXACT_TOLERANCE = 1e-7
-#: relative step in t_f of the forward difference of the LP rows (dphi/dt_f)
-DERIVATIVE_STEP = 1e-7
 #: steps within this relative distance of one discretised before are derived from it
 NEAR_STEP = 1e-6
 
@@ -229,7 +229,8 @@ class RestToRestLP:
             self.tracked, self.condensed = np.arange(nx), np.arange(0)
         self._continuous = ct.ss(plant.A, plant.B[:, None], np.eye(nx), np.zeros((nx, 1)))
         self._pattern = {}
-        self._solvers = SolverCache()
+        #: Clarabel solvers kept between LPs of one sparsity pattern (the banded backends')
+        self.solver_cache = SolverCache()
         self._condensed = None
         self._steps = {}
         self._cut_terms = {}
@@ -246,8 +247,6 @@ class RestToRestLP:
         self.inline_bound_cuts = None
         #: rounds of such cuts added so far
         self.inline_cut_rounds = 0
-        #: calls of :meth:`solve` so far (the design's budget counts them)
-        self.solve_count = 0
         #: final conditions that may be dropped as implied: condensed states, no box
         self.implied_candidates = (~np.isin(self.fixed_final, self.tracked)
                                    & (self.final_box == 0))
@@ -560,7 +559,7 @@ class RestToRestLP:
         self._pattern[N] = (rows, cols)
         return rows, cols
 
-    def _scaled_model(self, tf, N):
+    def scaled_model(self, tf, N):
         """Scaled ZOH model ``z_{k+1} = As z_k + Bs u_k + bias`` of every state."""
         Ad, Bd = self.discretize(tf / N)
         D = self.state_scale
@@ -628,7 +627,7 @@ class RestToRestLP:
         nv = V.size
         nz = nv * N
         nvar = nz + N + 2  # tracked states x_2..x_{N+1}, inputs, alpha, sigma (then e)
-        As, Bs, bias = self._scaled_model(tf, N)
+        As, Bs, bias = self.scaled_model(tf, N)
         D = self.state_scale
         z0 = self.x0 / D
         zf = self.xf / D
@@ -700,7 +699,9 @@ class RestToRestLP:
 
         ``derivative=True`` (reach form) also fills ``dphi_dtf``; ``solver``
         overrides the LP's backend for this solve; ``time_limit`` (s) stops
-        HiGHS (a :class:`SolverError`).
+        HiGHS (a :class:`SolverError`).  The answer of
+        :func:`ctrlfric._lp.policy.attempt`, as a solution or an exception;
+        the design's search reads the outcome itself.
 
         Raises
         ------
@@ -710,48 +711,24 @@ class RestToRestLP:
         SolverError
             The solver failed (numerical trouble).
         """
-        self.solve_count += 1
-        solver = self.solver if solver is None else solver
-        if solver == "auto":
-            sol = self._solve_condensed(tf, N, exact, derivative, time_limit)
-            if sol is not None:
-                return sol
-            solver = "clarabel"  # too many rows in play, or the simplex failed: banded
-        lp = self.build(tf, N, exact=exact)
-        out = solve_lp(lp, solver, self.exact_tol if exact else self.tol, polish=exact,
-                       cache=self._solvers, time_limit=time_limit)
-        if out.status == "infeasible":
-            raise self._infeasible(tf, N, exact, out.message)
-        if out.status != "optimal":
-            advice = "try solver='highs' or" if solver != "highs" else "try"
-            raise SolverError(f"the LP solver {solver!r} failed at t_f = {tf:.6g} s, "
-                              f"N = {N}: {out.message}; {advice} a different num_samples")
-        sol = self.solution(out.x, tf, N, exact, out.message, out.iterations)
-        sol.backend = solver
-        if derivative and not exact and out.marginals_eq is not None:
-            sol.dphi_dtf = self._value_derivative(lp, out, tf, N)
-        return sol
+        return attempt(self, tf, N, exact=exact, derivative=derivative, solver=solver,
+                       time_limit=time_limit).result()
 
-    def _solve_condensed(self, tf, N, exact, derivative, time_limit):
-        """The LP in condensed form by HiGHS (:mod:`ctrlfric._lp.condensed`), or None where
-        the banded form is the better one."""
+    @property
+    def condensed_form(self):
+        """The :class:`~ctrlfric._lp.condensed.CondensedLP` of this LP (made on first use;
+        it keeps the dual simplex's rows in play and bases per grid)."""
         if self._condensed is None:
             self._condensed = CondensedLP(self)
-        out = self._condensed.solve(tf, N, exact=exact, derivative=derivative,
-                                    time_limit=time_limit)
-        if out is None:
-            return None
-        _, w, alpha, sigma, z, iterations, dphi, checked = out
-        sol = self._sampled(tf, N, exact, w, z, alpha, sigma, "HiGHS: optimal", iterations)
-        sol.backend, sol.dphi_dtf, sol.bounds_checked = "highs-condensed", dphi, checked
-        return sol
+        return self._condensed
 
-    def _infeasible(self, tf, N, exact, message):
+    def infeasible_message(self, tf, N, exact, message):
+        """What an infeasible LP at ``tf`` means, with the solver's ``message``."""
         what = "reach the final state" if exact else "keep the frictional velocity positive"
         if self.state_bounds or self.slew_rate is not None:
             what += " within the state bounds and slew rate"
-        return InfeasibleError(f"the sampled LP cannot {what} at t_f = {tf:.6g} s "
-                               f"with N = {N} ({message})")
+        return (f"the sampled LP cannot {what} at t_f = {tf:.6g} s with N = {N} "
+                f"({message})")
 
     def solution(self, x, tf, N, exact, status="", iterations=0):
         """The :class:`SampledSolution` of the banded LP's variables ``x`` at ``tf``.
@@ -762,6 +739,11 @@ class RestToRestLP:
             Exact form with a slack ``sigma`` above ``EXACT_TOLERANCE`` (the
             target is missed); the error carries ``slack``.
         """
+        return self.banded_outcome(x, tf, N, exact, status, iterations).result()
+
+    def banded_outcome(self, x, tf, N, exact, status="", iterations=0, backend=""):
+        """The :class:`~ctrlfric._lp.outcome.SolveOutcome` of the banded LP's variables
+        ``x`` at ``tf`` (see :meth:`sampled_outcome`)."""
         nv = self.tracked.size
         nz = nv * N
         u = x[nz:nz + N]
@@ -769,36 +751,41 @@ class RestToRestLP:
         z[:, 0] = self.x0 / self.state_scale
         z[self.tracked, 1:] = x[:nz].reshape(N, nv).T
         if self.condensed.size:
-            As, Bs, bias = self._scaled_model(tf, N)
+            As, Bs, bias = self.scaled_model(tf, N)
             z[self.condensed] = propagate(As, Bs, bias, z[:, 0], u)[self.condensed]
-        return self._sampled(tf, N, exact, u, z, x[nz + N], x[nz + N + 1], status, iterations)
+        return self.sampled_outcome(tf, N, exact, u, z, x[nz + N], x[nz + N + 1], status,
+                                    iterations, backend)
 
-    def _sampled(self, tf, N, exact, u, z, alpha, sigma, status, iterations):
-        """The :class:`SampledSolution` of scaled inputs ``u`` and states ``z``."""
+    def sampled_outcome(self, tf, N, exact, u, z, alpha, sigma, status, iterations,
+                        backend=""):
+        """The outcome of scaled inputs ``u`` and states ``z`` (either LP form): solved, or,
+        for an exact LP whose slack ``sigma`` exceeds ``EXACT_TOLERANCE``, infeasible with
+        that slack (the target is missed: evidence)."""
         if exact and sigma > EXACT_TOLERANCE:
-            err = InfeasibleError(f"the sampled LP cannot reach the final state at "
-                                  f"t_f = {tf:.6g} s with N = {N} (it misses it by "
-                                  f"{sigma:.2g} in scaled units)")
-            err.slack = float(sigma)
-            raise err
+            return SolveOutcome(INFEASIBLE, float(tf), slack=float(sigma), backend=backend,
+                                message=(f"the sampled LP cannot reach the final state at "
+                                         f"t_f = {tf:.6g} s with N = {N} (it misses it by "
+                                         f"{sigma:.2g} in scaled units)"))
         states = z * self.state_scale[:, None]
         states[:, 0] = self.x0
         inputs = u * self.input_scale
         phi = 1.0 if exact else float(alpha - ELASTIC_PENALTY * sigma)
-        return SampledSolution(tf=float(tf), num_samples=N, phi=phi, inputs=inputs,
-                               states=states, solver_status=status, iterations=iterations)
+        solution = SampledSolution(tf=float(tf), num_samples=N, phi=phi, inputs=inputs,
+                                   states=states, solver_status=status, iterations=iterations,
+                                   backend=backend)
+        return SolveOutcome(SOLVED, float(tf), solution=solution, backend=backend)
 
     def final_error(self, solution):
         """Largest scaled error of the fixed final states when the solution's inputs are
         propagated through the LP's discrete model (not its state variables)."""
         tf, N = solution.tf, solution.num_samples
-        As, Bs, bias = self._scaled_model(tf, N)
+        As, Bs, bias = self.scaled_model(tf, N)
         z = propagate(As, Bs, bias, self.x0 / self.state_scale, solution.inputs /
                       self.input_scale)
         fixed = self.fixed_final
         return float(np.max(np.abs(z[fixed, -1] - (self.xf / self.state_scale)[fixed])))
 
-    def _value_derivative(self, lp, out, tf, N):
+    def value_derivative(self, lp, out, tf, N):
         """``dphi/dt_f`` of the reach LP from its marginals (envelope theorem).
 
         ``phi = -c x*``; moving ``t_f`` changes the rows ``A x - b`` only, so

@@ -9,7 +9,7 @@
 # %%
 import ctrlfric as cf
 
-p = cf.rigid_body_pulse(0.001, 180.0, 111.0, 500.0)
+p = cf.rigid_body_pulse(0.001, 180.0, cf.Friction(137.0, 111.0), umax=500.0)
 print(f"pulse width {p.durations[0]:.6f} s, the body stops at {p.tf:.6f} s")
 
 # %% [markdown]

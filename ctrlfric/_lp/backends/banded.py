@@ -1,0 +1,54 @@
+"""The banded form of the sampled LP solved by a standard-form solver.
+
+:meth:`ctrlfric._lp.sampled.RestToRestLP.build` writes the LP with the states
+as variables (the constraint matrix is banded and sparse); a backend of this
+form is a solver of the standard form of
+:mod:`ctrlfric._lp.backends.standard_form`.  The answer becomes a
+:class:`~ctrlfric._lp.outcome.SolveOutcome`, with ``dphi/dt_f`` from the row
+marginals where the reach form asks for it (envelope theorem,
+:meth:`~ctrlfric._lp.sampled.RestToRestLP.value_derivative`).
+"""
+
+from ..outcome import FAILED, INFEASIBLE, SolveOutcome
+from .standard_form import run_standard
+
+__all__ = ["solve_banded"]
+
+
+def solve_banded(lp, tf, N, *, exact, derivative, time_limit, name, standard):
+    """The banded LP of ``lp`` at ``tf`` by the standard-form solver ``standard``.
+
+    Parameters
+    ----------
+    lp : RestToRestLP
+    tf : float
+    N : int
+    exact, derivative : bool
+        Exact form (``alpha = 1``, the smallest slack), or the reach form with
+        ``dphi/dt_f`` when ``derivative``.
+    time_limit : float or None
+        Seconds the solver may take (HiGHS; Clarabel stops after its 100 iterations).
+    name : str
+        The backend's name (``SampledSolution.backend``).
+    standard : callable
+        ``standard(lp, tol, polish, cache, time_limit) -> LPOutcome``.
+
+    Returns
+    -------
+    SolveOutcome
+    """
+    program = lp.build(tf, N, exact=exact)
+    out = run_standard(standard, program, lp.exact_tol if exact else lp.tol, polish=exact,
+                       cache=lp.solver_cache, time_limit=time_limit)
+    if out.status == "infeasible":
+        return SolveOutcome(INFEASIBLE, float(tf), message=lp.infeasible_message(
+            tf, N, exact, out.message), backend=name)
+    if out.status != "optimal":
+        advice = "try solver='highs' or" if name != "highs" else "try"
+        return SolveOutcome(FAILED, float(tf), backend=name, message=(
+            f"the LP solver {name!r} failed at t_f = {tf:.6g} s, N = {N}: {out.message}; "
+            f"{advice} a different num_samples"))
+    outcome = lp.banded_outcome(out.x, tf, N, exact, out.message, out.iterations, backend=name)
+    if outcome.solved and derivative and not exact and out.marginals_eq is not None:
+        outcome.solution.dphi_dtf = lp.value_derivative(program, out, tf, N)
+    return outcome

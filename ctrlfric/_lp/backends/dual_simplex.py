@@ -1,0 +1,369 @@
+"""Condensed HiGHS: the dual simplex on the condensed form, with row generation.
+
+The backend of ``solver='auto'``: :class:`~ctrlfric._lp.condensed.CondensedLP`
+writes the rows (final conditions, cuts, slew rate, knot continuity and the
+sample rows in play); HiGHS's dual simplex (:mod:`highspy`) solves each LP
+warm from the basis of the previous LP on the same grid, the sample rows the
+solution violates are added within the same solve until none is, and, near
+the minimum time, so are the state-bound points between samples
+(:func:`ctrlfric._lp.cuts.bound_cuts`).  A relaxation's optimum that meets
+every row is the optimum of the whole LP, and a relaxation's reach value
+bounds the whole LP's from above.
+
+The backend *defers* (the policy solves the banded form instead,
+:mod:`ctrlfric._lp.policy`) when HiGHS calls the LP infeasible (the banded
+LP decides: HiGHS was seen to claim it wrongly on an ill-conditioned chain),
+and hands the grid to the banded form for good when HiGHS fails numerically
+or stops at its iteration limit, when its vertex, solved again from the rows,
+leaves the bounds, or when more than ``MAX_ROW_FRACTION`` of the sample rows
+are in play (on a fine grid with a state bound held at every sample of an
+arc, the bases are ill-conditioned at every ``t_f``).
+
+The solution is a vertex, and the basic columns are solved once more from
+the rows themselves (:func:`_refine`), so the inputs, propagated through the
+LP's discrete model, meet the rows to rounding (the simplex's own tolerance,
+1e-10 on the scaled rows, is the smallest HiGHS accepts).
+"""
+
+import highspy
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.linalg import splu
+
+from ..outcome import DEFERRED, SolveOutcome
+from ..responses import DERIVATIVE_STEP
+from .highs import HIGHS_MIN_TOL
+
+__all__ = ["NAME", "solve", "solve_form"]
+
+NAME = "highs-condensed"
+
+#: rows in play above which a grid is handed to the banded interior-point LP, as a
+#: fraction of the sample rows there are (N - 1 of every kind: the velocity floor, each
+#: state bound).  Rows hold at most K + n entries, so even all of them keep the simplex
+#: faster than the banded LP (1089 floor rows at N = 1600: 0.27 s against 0.39 s)
+MAX_ROW_FRACTION = 1.0
+#: rounds of row generation in one solve before the grid is handed over (sample rows
+#: and, near the minimum time, state-bound cuts: 7 rounds at most on bench_constraints)
+MAX_GENERATION_ROUNDS = 16
+#: simplex pivots per column and row of a loaded LP above which HiGHS stops (and the
+#: grid goes to the banded LP): 1.0 at most on bench_constraints, N = 200 to 1600
+ITERATION_LIMIT = 4
+
+
+def _seed(form, N):
+    """Rows in play on a new grid ``N``: the images of the next coarser grid's
+    rows that are active in its last basis.
+
+    A row at coarse sample ``k`` maps to the nearest fine sample, and a run
+    of consecutive coarse rows to the whole fine run between them (a stuck
+    or touching phase keeps its length in time).  Rows in play there but
+    inactive (a limit touched at some other t_f) are left to be generated
+    again: on bench_constraints they made the first fine LP up to twice as
+    large.  A coarser grid handed to the banded LP hands this one over too
+    (returns None).
+    """
+    coarser = [n for n in set(form.working) | form.banded if n < N]
+    if not coarser:
+        return set()
+    Nc = max(coarser)
+    if Nc in form.banded:
+        return None
+    rows, ratio = form.working[Nc], N / Nc
+    basis = form.bases.get(Nc)
+    if basis is not None:  # the rows active in its last basis (inactive ones only bloat)
+        basic = highspy.HighsBasisStatus.kBasic
+        rows = {key for key in rows if basis[1].get(("sample",) + key, basic) != basic}
+    seed = set()
+    for kind, k in rows:
+        first = int(round(k * ratio))
+        last = int(round((k + 1) * ratio)) if (kind, k + 1) in rows else first
+        seed.update((kind, j) for j in range(max(first, 1), min(last, N - 1) + 1))
+    return seed
+
+
+def solve_form(form, tf, N, exact=False, derivative=False, time_limit=None):
+    """Solve the condensed LP at ``tf`` with row generation.
+
+    Returns
+    -------
+    (status, w, alpha, sigma, z, iterations, dphi_dtf, bounds_checked) or None
+        ``status`` 'optimal'; ``w`` the scaled inputs; ``z`` the scaled
+        states at the samples (propagated from ``w``); ``dphi_dtf`` when
+        asked for (reach form); ``bounds_checked``: the state bounds were
+        checked between the samples on this solution (before its vertex
+        was solved again, which moves it by rounding) and hold.  None when
+        the banded LP is to answer: HiGHS found the LP infeasible or
+        failed, its vertex left the bounds, or too many rows are in play
+        (the grid is then handed over for good).
+    """
+    if N in form.banded:
+        return None
+    limit = MAX_ROW_FRACTION * (N - 1) * len(form.sample_kinds())
+    if N not in form.working:
+        seed = _seed(form, N)
+        if seed is None or len(seed) > limit:
+            form.banded.add(N)
+            return None
+        form.working[N] = seed
+    lp = form.lp
+    tol = max(lp.exact_tol if exact else lp.tol, HIGHS_MIN_TOL)
+    play = form.working[N]
+    keys = sorted(play)
+    (A, const, lower, upper), row_keys, used, model = form.rows(tf, N, keys)
+    _, _, ia, isg, ncol = form.layout(N)
+    c, lb, ub = form.columns(N, exact)
+    h = _load(A, const, lower, upper, c, lb, ub, tol, time_limit)
+    # a run from scratch is one that neither starts from a basis nor has rows added
+    cold = not _warm_start(form, h, N, row_keys, lb, ub)
+    iterations = 0
+    for _ in range(MAX_GENERATION_ROUNDS):
+        h.run()
+        iterations += int(h.getInfo().simplex_iteration_count)
+        status = h.getModelStatus()
+        if status not in (highspy.HighsModelStatus.kOptimal,
+                          highspy.HighsModelStatus.kInfeasible) and not cold:
+            # HiGHS gave up from the warm basis (status 'Unknown' seen after rows were
+            # added on a badly scaled chain): once more from scratch with these rows
+            cold = True
+            h = _load(A, const, lower, upper, c, lb, ub, tol, time_limit)
+            h.run()
+            iterations += int(h.getInfo().simplex_iteration_count)
+            status = h.getModelStatus()
+        if status == highspy.HighsModelStatus.kInfeasible:
+            # an infeasible claim is rare (the rows are elastic but for the sample
+            # rows) and HiGHS was seen to make it wrongly on an ill-conditioned chain
+            # (a six-mass chain the reference LP solves): the banded LP decides
+            return None
+        if status != highspy.HighsModelStatus.kOptimal:
+            # numerical failure from scratch, or the iteration limit: this grid's
+            # bases are ill-conditioned (a state bound of relative degree 3 held at
+            # every sample of N = 1600, whose sampled inverse grows by 3.7 a sample:
+            # 0.5 s a failed solve, an exact one ran 49,000 pivots): banded for good
+            form.banded.add(N)
+            return None
+        cold = False  # rows are added below: a failure after them is retried
+        x = np.asarray(h.getSolution().col_value)
+        z = model.states(x[:N])
+        new = form.violated(z, N, tol)
+        cuts = form.bound_cuts_of(x, z, tf, N, tol, exact)
+        checked, cuts = cuts is not None, cuts or []
+        if not (new or cuts):
+            break
+        if len(play) + len(new) > limit:
+            form.banded.add(N)
+            return None
+        added = []
+        if new:
+            play.update(new)
+            added.append((form.sample_rows(new, model, N), [("sample",) + k for k in new]))
+        if cuts:  # cuts only remove inputs: the LP's earlier answers stay bounds
+            lp.add_cuts(N, tf / N, bounds=cuts)
+            lp.inline_cut_rounds += 1
+            *terms, names = lp.bound_cut_terms(tf, N, cuts)
+            added.append((form.cut_rows(model, N, *terms), [("cut",) + k for k in names]))
+        for (r, cc, v, cn, lo, hi), new_keys in added:
+            m = len(new_keys)
+            lo, hi = (np.broadcast_to(np.asarray(b, float), (m,)) for b in (lo, hi))
+            block = sp.csr_matrix((v, (r, cc)), shape=(m, ncol))
+            h.addRows(m, lo - cn, hi - cn, block.nnz, block.indptr[:-1], block.indices,
+                      block.data)
+            row_keys += new_keys
+            A = sp.vstack([A, block], format="csr")
+            const, lower, upper = np.r_[const, cn], np.r_[lower, lo], np.r_[upper, hi]
+    else:
+        form.banded.add(N)
+        return None
+    basis = h.getBasis()
+    _keep_basis(form, basis, N, row_keys)
+    # the rows met to rounding: the continuity rows, held to the simplex's tolerance,
+    # would otherwise let the knots drift from the propagated inputs (1e-7 seen).  A
+    # basis whose vertex leaves the bounds was accepted by HiGHS only within its
+    # tolerance (an ill-conditioned chain, 6e-4 seen): the banded LP answers instead
+    x = _refine(basis, A, const, lower, upper, x, lb, ub, tol)
+    if x is None:  # so will the bases at the next t_f be: banded for good
+        form.banded.add(N)
+        return None
+    z = model.states(x[:N])
+    dphi = None
+    if derivative and not exact:
+        y = np.asarray(h.getSolution().row_dual)
+        step = DERIVATIVE_STEP * tf
+        dphi = float(y @ form.drift(tf, step, N, x, model, row_keys)) / step
+    return "optimal", x[:N], x[ia], x[isg], z, iterations, dphi, checked
+
+
+def _keep_basis(form, basis, N, row_keys):
+    cols, rows = list(basis.col_status), list(basis.row_status)
+    kBasic = highspy.HighsBasisStatus.kBasic
+    basic = cols.count(kBasic) + rows.count(kBasic)
+    form.bases[N] = (cols, dict(zip(row_keys, rows, strict=True)), basic)
+
+def _warm_start(form, h, N, row_keys, lb, ub):
+    """Start from the last basis on grid ``N`` (rows new since then basic); True
+    where it did."""
+    prior = form.bases.get(N)
+    if prior is None:
+        return False
+    status = highspy.HighsBasisStatus
+    cols, rows, basic = prior
+    row_status = [rows.get(key, status.kBasic) for key in row_keys]
+    kept = sum(key in rows for key in row_keys)
+    new_rows = len(row_keys) - kept
+    if kept != len(rows) or basic + new_rows != len(row_keys):
+        # rows dropped since (the final conditions kept changed, or breakaway rows
+        # became sliding ones): cold
+        return False
+    # a row keeps its kind of bounds, an input its box: only alpha's change (free in
+    # the reach form, fixed at 1 in the exact one)
+    col_status = list(cols)
+    ia = form.layout(N)[2]
+    col_status[ia] = _nonbasic_at(col_status[ia], lb[ia], ub[ia])
+    basis = highspy.HighsBasis()
+    basis.col_status, basis.row_status = col_status, row_status
+    basis.valid = True
+    h.setBasis(basis)
+    return True
+
+
+
+def _load(A, const, lower, upper, c, lb, ub, tol, time_limit):
+    """A HiGHS instance holding ``min c.x`` over ``lower <= A x + const <= upper`` and
+    ``lb <= x <= ub`` (no presolve, no scaling: the rows are scaled already)."""
+    h = _highs()
+    h.setOptionValue("presolve", "off")
+    h.setOptionValue("threads", 1)  # sweeps run designs in parallel processes
+    h.setOptionValue("simplex_scale_strategy", 0)
+    # Devex pricing: on the constrained designs of bench_constraints it takes 10-25 % less
+    # simplex time than HiGHS's default choice (steepest edge), the same on the paper's
+    h.setOptionValue("simplex_dual_edge_weight_strategy", 1)
+    # a struggling simplex stops instead of running on (49,000 pivots, 18 s, seen on an
+    # ill-conditioned grid): no solve on bench_constraints takes more than 1.0 a column
+    # and row
+    h.setOptionValue("simplex_iteration_limit", int(ITERATION_LIMIT * (c.size + A.shape[0])))
+    h.setOptionValue("primal_feasibility_tolerance", tol)
+    h.setOptionValue("dual_feasibility_tolerance", tol)
+    if time_limit is not None:
+        h.setOptionValue("time_limit", float(time_limit))
+    _pass_model(h, A, lower - const, upper - const, c, lb, ub)
+    return h
+
+
+def _pass_model(h, A, row_lower, row_upper, c, lb, ub):
+    """Hand HiGHS the LP as arrays: 0.35 ms at N = 400, where filling a ``HighsLp``
+    field by field costs 1.4 ms (that is the fallback)."""
+    rowwise = highspy.MatrixFormat.kRowwise
+    try:
+        status = h.passModel(c.size, A.shape[0], A.nnz, int(rowwise),
+                             int(highspy.ObjSense.kMinimize), 0.0, c, lb, ub, row_lower,
+                             row_upper, A.indptr, A.indices, A.data, np.zeros(c.size, np.int32))
+        if status == highspy.HighsStatus.kOk:
+            return
+    except TypeError:  # a highspy without the array form
+        pass
+    model = highspy.HighsLp()
+    model.num_col_, model.num_row_ = c.size, A.shape[0]
+    model.col_cost_, model.col_lower_, model.col_upper_ = c, lb, ub
+    model.row_lower_, model.row_upper_ = row_lower, row_upper
+    model.a_matrix_.format_ = rowwise
+    model.a_matrix_.start_ = A.indptr
+    model.a_matrix_.index_ = A.indices
+    model.a_matrix_.value_ = A.data
+    h.passModel(model)
+
+
+def _refine(basis, A, const, lower, upper, x, lb, ub, tol):
+    """The vertex of HiGHS's final basis, solved again from the rows themselves.
+
+    HiGHS updates its primal values through the pivots and accepts them
+    within its feasibility tolerance (at ``N`` in the thousands a final
+    row was seen 9e-10 off).  The vertex is where the nonbasic rows sit on
+    their bounds and the nonbasic columns on theirs: one sparse solve for
+    the basic columns puts the rows there to rounding.  The step is kept
+    only where it stays within the bounds.
+
+    Returns
+    -------
+    ndarray or None
+        The refined columns; None when the basis's vertex is singular or
+        leaves the bounds (HiGHS's answer holds only within its tolerance).
+    """
+    status = highspy.HighsBasisStatus
+    col_status = np.array([int(s) for s in basis.col_status])
+    row_status = np.array([int(s) for s in basis.row_status])
+    cols = np.flatnonzero(col_status == int(status.kBasic))
+    at_lower = row_status == int(status.kLower)
+    at_upper = row_status == int(status.kUpper)
+    rows = np.flatnonzero(at_lower | at_upper)
+    if not (cols.size and rows.size):
+        return x  # a vertex of bounds alone: nothing to solve
+    if cols.size != rows.size:
+        return None
+    target = np.where(at_lower[rows], lower[rows], upper[rows])
+    residual = target - (A[rows] @ x + const[rows])
+    try:
+        step = splu(sp.csc_matrix(A[rows][:, cols])).solve(residual)
+    except RuntimeError:  # singular
+        return None
+    refined = x.copy()
+    refined[cols] += step
+    fixed = lb == ub
+    refined[fixed] = lb[fixed]
+    if not np.all(np.isfinite(refined)) or np.any(refined < lb - tol) or \
+            np.any(refined > ub + tol):
+        return None
+    return refined
+
+
+def _highs():
+    """A silent HiGHS instance.
+
+    The core object of :mod:`highspy`, without the Python wrapper's callback
+    machinery: the wrapper prints HiGHS's banner on stdout the first time
+    (at the C level, past any redirection), which would land in a user's
+    notebook or CLI output.
+    """
+    try:
+        from highspy._core import _Highs as Highs
+    except ImportError:  # a highspy without that layout: its public class
+        from highspy import Highs
+    h = Highs()
+    h.setOptionValue("output_flag", False)
+    return h
+
+
+def _nonbasic_at(state, lower, upper):
+    """A basis status made consistent with the bounds (a nonbasic one at a finite bound)."""
+    status = highspy.HighsBasisStatus
+    if state == status.kBasic:
+        return state
+    if state == status.kUpper and np.isfinite(upper):
+        return state
+    if state == status.kLower and np.isfinite(lower):
+        return state
+    if np.isfinite(lower):
+        return status.kLower
+    if np.isfinite(upper):
+        return status.kUpper
+    return status.kZero
+
+
+def solve(lp, tf, N, *, exact=False, derivative=False, time_limit=None):
+    """The LP of ``lp`` at ``tf`` in condensed form by HiGHS's dual simplex.
+
+    Returns
+    -------
+    SolveOutcome
+        Deferred where the banded form is to answer (see the module notes).
+    """
+    out = solve_form(lp.condensed_form, tf, N, exact=exact, derivative=derivative,
+                     time_limit=time_limit)
+    if out is None:
+        return SolveOutcome(DEFERRED, float(tf), backend=NAME,
+                            message="the condensed LP hands this grid to the banded one")
+    _, w, alpha, sigma, z, iterations, dphi, checked = out
+    outcome = lp.sampled_outcome(tf, N, exact, w, z, alpha, sigma, "HiGHS: optimal",
+                                 iterations, backend=NAME)
+    if outcome.solved:
+        outcome.solution.dphi_dtf, outcome.solution.bounds_checked = dphi, checked
+    return outcome
