@@ -261,27 +261,6 @@ def _chain(args):
                            actuated=args.actuated)
 
 
-def _refined_fields(refined):
-    ok = refined.success
-    return {"success": ok, "reason": refined.message, "seconds": refined.seconds,
-            "method": refined.method, "stopped": refined.stopped,
-            "switch_times": refined.switch_times.tolist() if ok else None,
-            "tf": refined.tf if ok else None, "residual": refined.residual if ok else None,
-            "residual_energy": refined.residual_energy if ok else None,
-            "units": {"seconds": "s", "switch_times": "s", "tf": "s",
-                      "residual": "1 (relative to L and L / tf)", "residual_energy": "J"}}
-
-
-def _quantized_fields(q):
-    return {"period": q.period, "success": q.success, "message": q.message, "tf": q.tf,
-            "switch_times": q.sequence.switch_times.tolist(),
-            "residual_energy": q.residual_energy, "position_error": q.position_error,
-            "controller_table": [list(r) for r in q.controller_table()],
-            "units": {"period": "s", "tf": "s", "switch_times": "s", "residual_energy": "J",
-                      "position_error": "1 (relative to L)",
-                      "controller_table": "tick, s, N"}}
-
-
 def _design(args, out):
     _output_file(args.csv, "--csv")
     if args.refine_seconds is not None and not args.refine_seconds > 0:
@@ -299,10 +278,10 @@ def _design(args, out):
     refined = None
     if args.refine and res.robust is None:
         refined = res.refine(max_seconds=args.refine_seconds)
-    data["refined"] = None if refined is None else _refined_fields(refined)
+    data["refined"] = None if refined is None else refined.to_dict()
     final = refined if refined is not None and refined.success else res
     quantized = final.quantize(args.period) if args.period is not None else None
-    data["quantized"] = None if quantized is None else _quantized_fields(quantized)
+    data["quantized"] = None if quantized is None else quantized.to_dict()
     if args.csv:
         (quantized or final.pulses).to_csv(args.csv)
     if args.json:
@@ -371,7 +350,7 @@ def _map(args, out):
         for path in (args.csv, args.out):
             if path:
                 out.write(f"wrote {path}\n")
-    return 0 if m.success.all() else EXIT_NOT_VERIFIED
+    return 0 if m.success else EXIT_NOT_VERIFIED
 
 
 def _paper(args, out):

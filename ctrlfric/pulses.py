@@ -6,6 +6,7 @@ Input-shaping tools describe a command by its switch times and amplitudes;
 """
 
 import json
+from typing import NamedTuple
 
 import numpy as np
 
@@ -15,9 +16,28 @@ from .model.manoeuvre import input_span
 from .plots import pulse_sequence_plot
 from .validation import finite_array
 
-__all__ = ["PulseSequence", "BANG", "OFF", "COMPENSATION", "TRANSITION"]
+__all__ = ["PulseSequence", "Segment", "BANG", "OFF", "COMPENSATION", "TRANSITION"]
 
 BANG, OFF, COMPENSATION, TRANSITION = "bang", "off", "compensation", "transition"
+
+
+class Segment(NamedTuple):
+    """One segment of a :class:`PulseSequence` (:meth:`PulseSequence.segments`).
+
+    Examples
+    --------
+    >>> seg = Segment(0.0, 1.0, BANG, [2.0])
+    >>> seg.kind, seg.end - seg.start
+    ('bang', 1.0)
+    """
+
+    #: start and end time (s)
+    start: float
+    end: float
+    #: 'bang', 'off', 'compensation' or 'transition'
+    kind: str
+    #: the amplitudes of its pieces (N): one, or a compensation run's several
+    amplitudes: np.ndarray
 KINDS = (BANG, OFF, COMPENSATION, TRANSITION)
 
 
@@ -91,7 +111,7 @@ class PulseSequence(Tabular):
         return np.diff(self.breakpoints)
 
     def segments(self):
-        """Pieces merged into segments: list of (start, end, kind, amplitudes).
+        """Pieces merged into segments: a list of :class:`Segment`.
 
         Consecutive compensation pieces form one segment; bang and off
         pieces are segments of their own.
@@ -99,16 +119,17 @@ class PulseSequence(Tabular):
         out = []
         for i, kind in enumerate(self.kinds):
             t0, t1, a = self.breakpoints[i], self.breakpoints[i + 1], self.amplitudes[i]
-            if out and kind == COMPENSATION and out[-1][2] == COMPENSATION:
-                out[-1] = (out[-1][0], t1, kind, out[-1][3] + [a])
+            if out and kind == COMPENSATION and out[-1].kind == COMPENSATION:
+                out[-1] = out[-1]._replace(end=t1, amplitudes=out[-1].amplitudes + [a])
             else:
-                out.append((t0, t1, kind, [a]))
-        return [(float(s), float(e), k, np.asarray(v)) for s, e, k, v in out]
+                out.append(Segment(t0, t1, kind, [a]))
+        return [Segment(float(s.start), float(s.end), s.kind, np.asarray(s.amplitudes))
+                for s in out]
 
     @property
     def switch_times(self):
         """Times at which one segment ends and the next begins."""
-        return np.array([seg[0] for seg in self.segments()[1:]])
+        return np.array([seg.start for seg in self.segments()[1:]])
 
     def pulses(self):
         """Bang and compensation segments as ``{'start', 'end', 'amplitude', 'kind'}`` dicts.
@@ -122,7 +143,7 @@ class PulseSequence(Tabular):
 
     def count(self, kind=None):
         """Number of segments, or of segments of one ``kind``."""
-        return sum(1 for seg in self.segments() if kind is None or seg[2] == kind)
+        return sum(1 for seg in self.segments() if kind is None or seg.kind == kind)
 
     # ---- evaluation -------------------------------------------------------
     def __call__(self, t):

@@ -15,7 +15,9 @@ from the accuracy the machine needs, and read the answer off
 
 import numpy as np
 
-from .io.export import Tabular
+from .io.export import Tabular, with_units
+from .io.protocol import Result
+from .plots import pulse_sequence_plot
 from .simulation.verify import verify_sequence
 
 __all__ = ["QuantizedInput"]
@@ -24,7 +26,7 @@ __all__ = ["QuantizedInput"]
 CONTROLLER_COLUMNS = ("tick", "t [s]", "u [N]")
 
 
-class QuantizedInput(Tabular):
+class QuantizedInput(Result):
     """A pulse sequence on a servo clock, with its verification.
 
     Attributes
@@ -72,6 +74,11 @@ class QuantizedInput(Tabular):
     [(0, 0.0, 1.0), (2, 1.0, -1.0), (4, 2.0, 0.0)]
     """
 
+    title = "ctrlfric input on a servo clock"
+    #: units of :meth:`to_dict`
+    UNITS = {"period": "s", "tf": "s", "switch_times": "s", "residual_energy": "J",
+             "position_error": "1 (relative to L)", "controller_table": "tick, s, N"}
+
     def __init__(self, manoeuvre, original, period):
         self.original = original
         self.sequence = original.quantize(period)
@@ -111,6 +118,30 @@ class QuantizedInput(Tabular):
         return list(CONTROLLER_COLUMNS)
 
     rows = controller_table
+
+    def summary_rows(self):
+        """Period, final time, switch times and what the rounding cost."""
+        return [("period [s]", self.period), ("t_f [s]", self.tf),
+                ("switch times [s]", self.sequence.switch_times),
+                ("largest shift [s]", self.largest_shift),
+                ("residual energy [J]", self.residual_energy),
+                ("position error (rel.)", self.position_error),
+                ("before rounding: residual energy [J]", self.original_residual_energy)]
+
+    def to_dict(self):
+        """JSON-ready fields (the CLI's ``quantized`` object), with a ``'units'`` map."""
+        return with_units({
+            "period": self.period, "success": self.success, "message": self.message,
+            "tf": self.tf, "switch_times": self.sequence.switch_times.tolist(),
+            "residual_energy": self.residual_energy, "position_error": self.position_error,
+            "controller_table": [list(r) for r in self.controller_table()]}, self.UNITS)
+
+    def plot(self, ax=None, **kwargs):
+        """The quantised input (:func:`ctrlfric.pulse_sequence_plot`)."""
+        return pulse_sequence_plot(self.sequence, ax=ax, **kwargs)
+
+    #: in a notebook: the controller table
+    _repr_html_ = Tabular._repr_html_
 
     def _caption(self):
         return (f"{'verified' if self.success else 'NOT verified'} on a {self.period:g} s "

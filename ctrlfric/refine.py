@@ -43,14 +43,17 @@ fails any of this, or runs out of time, says why in ``message`` and keeps
 """
 
 
+from dataclasses import dataclass
+
 import numpy as np
 from scipy.linalg import expm
-from scipy.optimize import OptimizeResult, least_squares, minimize
+from scipy.optimize import least_squares, minimize
 
 from ._lp.budget import Budget, OutOfTime
 from .config import get
 from .exceptions import CtrlfricError
-from .io.export import html_table
+from .io.export import with_units
+from .io.protocol import Result
 from .plots import refined_plot
 from .pulses import BANG, COMPENSATION, OFF, PulseSequence
 from .quantize import QuantizedInput
@@ -59,8 +62,12 @@ from .simulation.verify import verify_sequence
 
 __all__ = ["refine", "RefinedDesign"]
 
+#: units of :meth:`RefinedDesign.to_dict`
+REFINED_UNITS = {"seconds": "s", "switch_times": "s", "tf": "s",
+                 "residual": "1 (relative to L and L / tf)", "residual_energy": "J"}
 
-class RefinedDesign(OptimizeResult):
+
+class RefinedDesign(Result):
     """Result of :func:`refine`.
 
     Attributes
@@ -125,9 +132,58 @@ class RefinedDesign(OptimizeResult):
     (True, 'newton', True)
     """
 
+    title = "ctrlfric refined design"
+    #: every attribute (the constructor takes these and no others)
+    FIELDS = ("success", "message", "stopped", "seconds", "method", "tf_minimized",
+              "optimality", "strategy", "pulses", "tf", "switch_times", "residual",
+              "model_residual", "residual_energy", "min_frictional_velocity",
+              "backward_travel", "iterations", "response", "verification", "design")
+
+    def __init__(self, **fields):
+        missing = set(self.FIELDS) - set(fields)
+        unknown = set(fields) - set(self.FIELDS)
+        if missing or unknown:
+            raise TypeError(f"RefinedDesign needs exactly {self.FIELDS}; missing "
+                            f"{sorted(missing)}, unknown {sorted(unknown)}")
+        for name in self.FIELDS:
+            setattr(self, name, fields[name])
+
     def plot(self, ax=None):
         """The refined over the sampled input (:func:`ctrlfric.plots.refined_plot`)."""
         return refined_plot(self, ax=ax)
+
+    def columns(self):
+        """Columns of the refined input's table (its :attr:`pulses`)."""
+        return self.pulses.columns()
+
+    def rows(self):
+        """The refined input, one row per piece (see :meth:`ctrlfric.PulseSequence.rows`)."""
+        return self.pulses.rows()
+
+    def summary_rows(self):
+        """Method, final time, switch times, residuals and seconds."""
+        rows = [("method, stopped", f"{self.method}, {self.stopped}"), ("t_f [s]", self.tf),
+                ("switch times [s]", ", ".join(f"{t:.6f}" for t in self.switch_times)),
+                ("residual (rel.)", self.residual), ("seconds", self.seconds)]
+        if self.residual_energy is not None:
+            rows.append(("residual energy [J]", self.residual_energy))
+        return rows
+
+    def to_dict(self):
+        """JSON-ready fields (the CLI's ``refined`` object), with a ``'units'`` map.
+
+        ``switch_times``, ``tf``, ``residual`` and ``residual_energy`` are given
+        only for a verified refinement (None otherwise: a failed refinement's
+        numbers are not a design).
+        """
+        ok = bool(self.success)
+        return with_units({
+            "success": ok, "reason": self.message, "seconds": self.seconds,
+            "method": self.method, "stopped": self.stopped,
+            "switch_times": np.asarray(self.switch_times).tolist() if ok else None,
+            "tf": float(self.tf) if ok else None,
+            "residual": float(self.residual) if ok else None,
+            "residual_energy": self.residual_energy if ok else None}, REFINED_UNITS)
 
     def quantize(self, period):
         """The refined switch times on a servo clock, verified again.
@@ -140,15 +196,6 @@ class RefinedDesign(OptimizeResult):
         QuantizedInput
         """
         return QuantizedInput(self.design.manoeuvre, self.pulses, period)
-
-    def _repr_html_(self):
-        rows = [["status", self.message], ["method, stopped", f"{self.method}, {self.stopped}"],
-                ["t_f [s]", self.tf],
-                ["switch times [s]", ", ".join(f"{t:.6f}" for t in self.switch_times)],
-                ["residual (rel.)", self.residual], ["seconds", self.seconds]]
-        if self.residual_energy is not None:
-            rows.append(["residual energy [J]", self.residual_energy])
-        return html_table(["", "value"], rows, caption="ctrlfric refined design")
 
     def __repr__(self):
         return (f"RefinedDesign(success={self.success}, method={self.method!r}, "
@@ -174,7 +221,7 @@ def _sliding_structure(result):
     dt = result.tf / result.num_samples
     span = result.manoeuvre.input_span
     levels = [result.umin, result.umax]
-    long_off = [e - s for s, e, k, _ in result.pulses.segments() if k == OFF]
+    long_off = [seg.end - seg.start for seg in result.pulses.segments() if seg.kind == OFF]
     if 0.0 not in levels and any(w >= 2.5 * dt for w in long_off):
         levels.append(0.0)
     levels = np.array(sorted(set(levels)))
@@ -210,8 +257,20 @@ def _sliding_structure(result):
     return _prune(levels_, widths, 0.0)
 
 
+@dataclass
+class _Piece:
+    """A segment of a stiction structure: its kind, the levels of its pieces, their
+    fractions of its duration, and the duration (the unknown of the shooting)."""
+
+    kind: str
+    levels: np.ndarray
+    fractions: np.ndarray
+    duration: float
+
+
 def _stiction_structure(result):
-    """Segments of a design with stiction as (kind, levels, piece fractions, duration).
+    """Segments of a design with stiction as :class:`_Piece` (kind, levels, piece
+    fractions, duration).
 
     Transition slivers belong to the off segment around them; a compensation
     run of at most two samples between two different levels is a switch that
@@ -221,31 +280,33 @@ def _stiction_structure(result):
     bp = pulses.breakpoints
     dt = result.tf / result.num_samples
     segs = []
-    for start, end, kind, values in pulses.segments():
-        if kind == COMPENSATION:
-            levels = np.asarray(values, float)
-            edges = np.r_[start, bp[(bp > start) & (bp < end)], end]
-            segs.append([kind, levels, np.diff(edges) / (end - start), end - start])
+    for seg in pulses.segments():
+        width = seg.end - seg.start
+        if seg.kind == COMPENSATION:
+            edges = np.r_[seg.start, bp[(bp > seg.start) & (bp < seg.end)], seg.end]
+            segs.append(_Piece(seg.kind, np.asarray(seg.amplitudes, float),
+                               np.diff(edges) / width, width))
         else:
-            level = 0.0 if kind == OFF else _bound(result, float(np.mean(values)))
-            segs.append([kind, np.array([level]), np.array([1.0]), end - start])
+            level = 0.0 if seg.kind == OFF else _bound(result, float(np.mean(seg.amplitudes)))
+            segs.append(_Piece(seg.kind, np.array([level]), np.array([1.0]), width))
     out = []
     for i, seg in enumerate(segs):
-        short = seg[0] == COMPENSATION and seg[3] <= 2.5 * dt and 0 < i < len(segs) - 1 \
-            and segs[i - 1][0] != COMPENSATION and segs[i + 1][0] != COMPENSATION
+        short = seg.kind == COMPENSATION and seg.duration <= 2.5 * dt and \
+            0 < i < len(segs) - 1 and COMPENSATION not in (segs[i - 1].kind, segs[i + 1].kind)
         if short:
-            a, b = segs[i - 1][1][0], segs[i + 1][1][0]
-            impulse = float(np.sum(seg[1] * seg[2]) * seg[3])
-            frac = 0.5 if a == b else float(np.clip((impulse - b * seg[3]) / ((a - b) * seg[3]),
-                                                    0.0, 1.0))
-            out[-1][3] += frac * seg[3]
-            segs[i + 1][3] += (1 - frac) * seg[3]
+            a, b = segs[i - 1].levels[0], segs[i + 1].levels[0]
+            impulse = float(np.sum(seg.levels * seg.fractions) * seg.duration)
+            frac = 0.5 if a == b else float(np.clip(
+                (impulse - b * seg.duration) / ((a - b) * seg.duration), 0.0, 1.0))
+            out[-1].duration += frac * seg.duration
+            segs[i + 1].duration += (1 - frac) * seg.duration
             continue
-        if out and out[-1][0] == seg[0] != COMPENSATION and out[-1][1][0] == seg[1][0]:
-            out[-1][3] += seg[3]
+        if out and out[-1].kind == seg.kind != COMPENSATION and \
+                out[-1].levels[0] == seg.levels[0]:
+            out[-1].duration += seg.duration
             continue
         out.append(seg)
-    return [tuple(s) for s in out]
+    return out
 
 
 def _bound(result, mean):
@@ -258,7 +319,8 @@ def _bound(result, mean):
 def _sequence(structure, durations):
     """PulseSequence for a stiction structure with segment ``durations``."""
     bps, amps, kinds = [0.0], [], []
-    for (kind, levels, frac, _), dur in zip(structure, durations, strict=True):
+    for piece, dur in zip(structure, durations, strict=True):
+        kind, levels, frac = piece.kind, piece.levels, piece.fractions
         t0 = bps[-1]
         if dur <= 0:
             continue
@@ -442,7 +504,7 @@ def _shoot(result, structure, budget, max_iter, *, keep_tf):
     """Least squares on the nonlinear simulation's final state and backward travel."""
     m = result.manoeuvre
     scale = m.state_scale(result.tf)
-    d0 = np.array([s[3] for s in structure], dtype=float)
+    d0 = np.array([piece.duration for piece in structure], dtype=float)
     T = result.tf
     best = {"r": None, "x": None}
 

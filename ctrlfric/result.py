@@ -6,7 +6,8 @@ import control as ct
 import numpy as np
 
 from .exceptions import VerificationWarning
-from .io.export import Tabular, html_table, with_units
+from .io.export import with_units
+from .io.protocol import Result
 from .model.robust import MultiModel
 from .model.sensitivity import SensitivityModel
 from .plots import design_plot
@@ -25,7 +26,7 @@ UNITS = {"tf": "s", "dt": "s", "u": "N", "u_equivalent": "N", "switch_times": "s
          "velocity_epsilon": "m/s"}
 
 
-class DesignResult(Tabular):
+class DesignResult(Result):
     """Result of :func:`ctrlfric.design_rest_to_rest`.
 
     The input is sampled: ``inputs[k]`` is held on ``[time[k], time[k + 1])``,
@@ -281,7 +282,7 @@ class DesignResult(Tabular):
         3
         """
         seq = self.pulses.without_transitions()
-        kinds = [kind for _, _, kind, _ in seq.segments()]
+        kinds = [seg.kind for seg in seq.segments()]
         return {"switches": len(seq.switch_times), "pulses": len(seq.pulses()),
                 "bang_pulses": kinds.count("bang"), "compensation": kinds.count("compensation"),
                 "stuck_intervals": int(np.sum(self.stuck))}
@@ -336,18 +337,20 @@ class DesignResult(Tabular):
         return [[float(self.time[k]), float(u[k]), float(ueq[k]), bool(stuck[k])]
                 + [float(x) for x in self.states[:, k]] for k in range(self.time.size)]
 
-    def _repr_html_(self):
-        rows = [["status", self.message], ["t_f [s]", self.tf],
-                ["N, dt [s]", f"{self.num_samples}, {self.dt:.4g}"],
-                ["switch times [s]", ", ".join(f"{t:.5f}" for t in self.switch_times)],
-                ["pulses", len(self.pulses.pulses())],
-                ["stuck intervals", int(np.sum(self.stuck))],
-                ["LP solves, design time [s]", f"{self.lp_solves}, {self.design_seconds:.3f}"],
-                ["linear final-state error (rel.)", self.final_state_error],
-                ["nonlinear position error (rel.)", self.nonlinear_position_error]]
+    title = "ctrlfric rest-to-rest design"
+
+    def summary_rows(self):
+        """The figures of the notebook table (:meth:`summary` says more)."""
+        rows = [("t_f [s]", self.tf), ("N, dt [s]", f"{self.num_samples}, {self.dt:.4g}"),
+                ("switch times [s]", ", ".join(f"{t:.5f}" for t in self.switch_times)),
+                ("pulses", len(self.pulses.pulses())),
+                ("stuck intervals", int(np.sum(self.stuck))),
+                ("LP solves, design time [s]", f"{self.lp_solves}, {self.design_seconds:.3f}"),
+                ("linear final-state error (rel.)", self.final_state_error),
+                ("nonlinear position error (rel.)", self.nonlinear_position_error)]
         if self.residual_energy is not None:
-            rows.append(["residual energy [J]", self.residual_energy])
-        return html_table(["", "value"], rows, caption="ctrlfric rest-to-rest design")
+            rows.append(("residual energy [J]", self.residual_energy))
+        return rows
 
     def to_dict(self):
         """JSON-ready summary (the CLI's ``--json`` output), with a ``'units'`` map."""
@@ -386,4 +389,3 @@ class DesignResult(Tabular):
                 f"num_samples={self.num_samples}, switches={len(self.switch_times)}, "
                 f"lp_solves={self.lp_solves})")
 
-    __str__ = summary

@@ -62,6 +62,6 @@ def test_result_attributes_are_documented(name):
     else:
         res = cf.design_rest_to_rest(cf.mass_spring_chain([1, 1], 1.0), [1, 1, 0, 0], umax=1,
                                      num_samples=30)
-        public = set(res.refine().keys())
+        public = {a for a in vars(res.refine()) if not a.startswith("_")}
     missing = public - documented
     assert not missing, f"{name}: attributes without documentation: {sorted(missing)}"

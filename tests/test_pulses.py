@@ -132,7 +132,7 @@ def test_refine_errors(two_mass):
 def test_switching_map_regions_in_order(two_mass):
     m = cf.switching_map(two_mass.sys, two_mass.friction, two_mass.umax,
                          [1e-4, 1e-3, 7e-3, 0.05, 0.1], num_samples=120, progress=False)
-    assert m.success.all()
+    assert m.verified.all() and m.success
     assert m.regions == ["I", "I", "II", "III", "III"]
     # Region I and III designs are two positive pulses: three interior switches
     assert all(len(s) == 3 for s, r in zip(m.switch_times, m.regions, strict=True)

@@ -6,8 +6,9 @@ import numpy as np
 
 from ..baseline import rigid_body_pulse
 from ..design import rigid_translation
-from ..io.export import Tabular
+from ..io.export import Tabular, with_units
 from ..io.progress import progress_bar
+from ..io.protocol import Result, designs_verified
 from ..model.plant import chain_from_statespace
 from ..plots import pulse_comparison_plot
 from ..pulses import PulseSequence
@@ -21,7 +22,7 @@ __all__ = ["compare_pulse_designs", "PulseComparison"]
 
 
 @dataclass
-class PulseComparison(Tabular):
+class PulseComparison(Result):
     """Three pulse inputs on the nominal plant and with a stiffness error.
 
     Attributes
@@ -44,6 +45,8 @@ class PulseComparison(Tabular):
     distance : float
     designs : list of DesignResult
         The regular and the desensitized positive-pulse designs.
+    success, message
+        Both designs passed their verification, or which did not.
 
     Examples
     --------
@@ -63,6 +66,35 @@ class PulseComparison(Tabular):
     horizon: float = 0.0
     distance: float = 0.0
     designs: list = field(default_factory=list, repr=False)
+
+    title = "ctrlfric pulse comparison (Figure 16)"
+    #: in a notebook: the table of inputs and plants
+    _repr_html_ = Tabular._repr_html_
+
+    @property
+    def success(self):
+        return designs_verified(self.designs)[0]
+
+    @property
+    def message(self):
+        return designs_verified(self.designs)[1]
+
+    def summary_rows(self):
+        """Each input's residual energy on each plant."""
+        return [(f"{name}: residual energy [J]", self.residual_energy[i])
+                for i, name in enumerate(self.names)]
+
+    def to_dict(self):
+        """JSON-ready fields, with a ``'units'`` map."""
+        return with_units({
+            "success": self.success, "message": self.message, "names": list(self.names),
+            "plants": [list(p) for p in self.plants], "distance": self.distance,
+            "t_end": [float(seq.tf) for seq in self.inputs],
+            "residual_energy": self.residual_energy.tolist(),
+            "residual_vibration": self.residual_vibration.tolist(),
+            "final_position_error": self.final_position_error.tolist()},
+            {"distance": "m", "t_end": "s", "residual_energy": "J",
+             "residual_vibration": "m", "final_position_error": "m"})
 
     def table(self):
         """Printable table of the figures of merit."""

@@ -34,6 +34,6 @@ def classify_region(result):
     """
     if not result.stuck.any():
         return "III"
-    if any(kind == COMPENSATION for _, _, kind, _ in result.pulses.segments()):
+    if any(seg.kind == COMPENSATION for seg in result.pulses.segments()):
         return "II"
     return "I"

@@ -6,7 +6,8 @@ import numpy as np
 
 from ..config import get
 from ..exceptions import CtrlfricError
-from ..io.export import Tabular
+from ..io.export import Tabular, with_units
+from ..io.protocol import Result
 from ..plots import switching_map_plot
 from ..validation import sample_count
 from .batch import sweep_records
@@ -15,7 +16,7 @@ from .regions import REGIONS, classify_region
 __all__ = ["switching_map", "SwitchingMap", "classify_region", "REGIONS"]
 
 @dataclass
-class SwitchingMap(Tabular):
+class SwitchingMap(Result):
     """Switch times and final times of positive-pulse designs (Figure 10).
 
     Attributes
@@ -25,7 +26,10 @@ class SwitchingMap(Tabular):
     switch_times : list of ndarray
     regions : list of str
         ``'I'``, ``'II'`` or ``'III'`` per distance (:func:`classify_region`).
-    success : ndarray of bool
+    verified : ndarray of bool
+        Each design passed its verification.
+    success : bool
+        Every design was made and verified (``message`` says which were not).
     lp_solves : ndarray of int
     design_seconds : ndarray
     errors : list of str
@@ -45,10 +49,34 @@ class SwitchingMap(Tabular):
     tf: np.ndarray
     switch_times: list
     regions: list
-    success: np.ndarray
+    verified: np.ndarray
     lp_solves: np.ndarray
     design_seconds: np.ndarray
     errors: list = field(default_factory=list)
+
+    title = "ctrlfric switching map (Figure 10)"
+
+    @property
+    def success(self):
+        return bool(self.verified.all()) and not self.errors
+
+    @property
+    def message(self):
+        bad = int(np.sum(~self.verified))
+        if not (bad or self.errors):
+            return f"all {self.distances.size} designs verified"
+        return (f"{bad} of {self.distances.size} designs failed their verification, "
+                f"{len(self.errors)} raised")
+
+    def summary_rows(self):
+        """Distances, regions and the range of final times."""
+        return [("distances [m]", f"{self.distances.min():g} to {self.distances.max():g} "
+                                  f"({self.distances.size})"),
+                ("regions", " ".join(self.regions)),
+                ("t_f [s]", f"{np.nanmin(self.tf):.6g} to {np.nanmax(self.tf):.6g}")]
+
+    #: in a notebook: the table of designs
+    _repr_html_ = Tabular._repr_html_
 
     def table(self):
         """Printable table: distance, region, t_f, switch times."""
@@ -62,7 +90,7 @@ class SwitchingMap(Tabular):
         """Columns of :meth:`rows`: one ``switch i [s]`` column per switch of the longest row."""
         width = max((len(sw) for sw in self.switch_times), default=0)
         return (["d [m]", "region", "t_f [s]"] + [f"switch {i + 1} [s]" for i in range(width)]
-                + ["success", "lp_solves", "design_seconds [s]"])
+                + ["verified", "lp_solves", "design_seconds [s]"])
 
     def rows(self):
         """One row per distance (:meth:`to_csv`, :meth:`to_pandas`); missing switches are NaN."""
@@ -70,18 +98,19 @@ class SwitchingMap(Tabular):
         return [[float(d), r, float(tf)] + [float(t) for t in sw] + [np.nan] * (width - len(sw))
                 + [bool(ok), int(n), float(s)]
                 for d, r, tf, sw, ok, n, s in zip(self.distances, self.regions, self.tf,
-                                                  self.switch_times, self.success,
+                                                  self.switch_times, self.verified,
                                                   self.lp_solves, self.design_seconds,
                                                   strict=True)]
 
     def to_dict(self):
         """JSON-ready dict (the CLI's ``map --json``), with a ``'units'`` map."""
-        return {"distances": self.distances.tolist(), "regions": list(self.regions),
-                "tf": self.tf.tolist(), "switch_times": [sw.tolist() for sw in self.switch_times],
-                "success": self.success.tolist(), "lp_solves": self.lp_solves.tolist(),
-                "design_seconds": self.design_seconds.tolist(),
-                "units": {"distances": "m", "tf": "s", "switch_times": "s",
-                          "design_seconds": "s"}}
+        return with_units({
+            "success": self.success, "message": self.message,
+            "distances": self.distances.tolist(), "regions": list(self.regions),
+            "tf": self.tf.tolist(), "switch_times": [sw.tolist() for sw in self.switch_times],
+            "verified": self.verified.tolist(), "lp_solves": self.lp_solves.tolist(),
+            "design_seconds": self.design_seconds.tolist()},
+            {"distances": "m", "tf": "s", "switch_times": "s", "design_seconds": "s"})
 
     def plot(self, ax=None):
         """Switch times and t_f against d (:func:`ctrlfric.plots.switching_map_plot`)."""
@@ -137,7 +166,7 @@ def switching_map(sys, friction, umax, distances=None, *, num_samples=None,
     return SwitchingMap(distances=d, tf=np.array([r["tf [s]"] for r in rows]),
                         switch_times=[np.asarray(r["switch_times [s]"]) for r in rows],
                         regions=[r["region"] or "-" for r in rows],
-                        success=np.array([r["success"] for r in rows]),
+                        verified=np.array([r["success"] for r in rows]),
                         lp_solves=np.array([r["lp_solves"] for r in rows]),
                         design_seconds=np.array([r["design_seconds [s]"] for r in rows]),
                         errors=failed)

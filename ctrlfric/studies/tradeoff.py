@@ -11,7 +11,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..config import get
-from ..io.export import Tabular
+from ..io.export import Tabular, with_units
+from ..io.protocol import Result, designs_verified
 from ..model.robust import RangeRobustness
 from ..plots import tradeoff_plot
 from ..validation import sample_count
@@ -23,7 +24,7 @@ __all__ = ["RobustTradeoff", "robust_tradeoff"]
 
 
 @dataclass
-class RobustTradeoff(Tabular):
+class RobustTradeoff(Result):
     """Final time against worst-case residual energy (range-robust vs sensitivity).
 
     Attributes
@@ -36,6 +37,8 @@ class RobustTradeoff(Tabular):
     energies : ndarray, shape (ndesigns, nfactors)
     factors : ndarray
     designs : list of DesignResult
+    success, message
+        Every design passed its verification, or how many did not.
 
     Examples
     --------
@@ -54,6 +57,31 @@ class RobustTradeoff(Tabular):
     energies: np.ndarray
     factors: np.ndarray
     designs: list
+
+    title = "ctrlfric range-robust trade-off"
+    #: in a notebook: the table of designs
+    _repr_html_ = Tabular._repr_html_
+
+    @property
+    def success(self):
+        return designs_verified(self.designs)[0]
+
+    @property
+    def message(self):
+        return designs_verified(self.designs)[1]
+
+    def summary_rows(self):
+        """Each design's final time and worst residual energy."""
+        return [(label, f"t_f {tf:.6g} s, worst energy {e:.3g} J")
+                for label, tf, e in zip(self.labels, self.tf, self.worst_energy, strict=True)]
+
+    def to_dict(self):
+        """JSON-ready fields, with a ``'units'`` map."""
+        return with_units({
+            "success": self.success, "message": self.message, "labels": list(self.labels),
+            "tf": self.tf.tolist(), "worst_energy": self.worst_energy.tolist(),
+            "energies": self.energies.tolist(), "factors": self.factors.tolist()},
+            {"tf": "s", "worst_energy": "J", "energies": "J"})
 
     def table(self):
         """Printable table."""

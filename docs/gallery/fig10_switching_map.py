@@ -76,7 +76,7 @@ for region in ("I", "II", "III"):
                  "stuck samples": s["stuck_intervals"],
                  "t_f - last switch [s]": res.tf - res.pulses.without_transitions()
                  .switch_times[-1],
-                 "verified": bool(m.success[idx].all())})
+                 "verified": bool(m.verified[idx].all())})
 pd.DataFrame(rows)
 
 # %% [markdown]
