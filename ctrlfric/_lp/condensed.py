@@ -31,6 +31,7 @@ import scipy.sparse as sp
 
 from .cuts import bound_cuts
 from .responses import condensed_final_response, impulse_responses
+from .rows import final_conditions, input_bounds, sample_rows, slew_rows
 
 __all__ = ["CondensedLP", "block_length"]
 
@@ -172,6 +173,8 @@ class CondensedLP:
         self.bases = {}
         #: grids handed to the banded LP
         self.banded = set()
+        #: the kinds of sample rows (:func:`ctrlfric._lp.rows.sample_rows`)
+        self.catalogue = sample_rows(lp)
 
     # ------------------------------------------------------------------
     def layout(self, N):
@@ -230,21 +233,16 @@ class CondensedLP:
         K, nb, ia, isg, ncol = self.layout(N)
         model = _Model(lp, tf, N, K)
         rows = _Rows(ncol)
-        D = lp.state_scale
-        z0, zf = lp.x0 / D, lp.xf / D
         eye = np.eye(self.n)
         # final conditions |z_N - z0 - alpha (zf - z0)| <= sigma + box (Eqs. 5-7)
-        fixed = lp.fixed_final
         used = self._final_rows(model, N) if used is None else used
-        q = fixed[used]
-        m = q.size
-        r, c, v, const = self._state_rows(model, N, eye[q], np.full(m, N))
-        delta = (zf - z0)[q]
-        box = lp.final_box[used]
+        final = final_conditions(lp, used)
+        m, box = final.states.size, final.box
+        r, c, v, const = self._state_rows(model, N, eye[final.states], np.full(m, N))
         for sign in (1.0, -1.0):  # e - sigma <= box and e + sigma >= -box
             rows.add(np.r_[r, np.arange(m), np.arange(m)], np.r_[c, np.full(m, ia),
                                                                  np.full(m, isg)],
-                     np.r_[v, -delta, np.full(m, -sign)], const - z0[q],
+                     np.r_[v, -final.delta, np.full(m, -sign)], const - final.z0,
                      -np.inf if sign > 0 else -box, box if sign > 0 else np.inf)
         row_keys = [("final+", int(i)) for i in used] + [("final-", int(i)) for i in used]
         # cuts (elastic): state_coef . z_k + input_coef w_k + sigma >= bound
@@ -253,11 +251,11 @@ class CondensedLP:
             rows.add(*self.cut_rows(model, N, *terms))
             row_keys += [("cut",) + key for key in cut_keys]
         # slew rate |w_{j+1} - w_j| <= slew / max|u| (ranged rows, two entries each)
-        if lp.slew_rate is not None:
-            step = lp.slew_rate / lp.input_scale
+        slew = slew_rows(lp)
+        if slew is not None:
             j = np.arange(N - 1)
-            rows.add(np.r_[j, j], np.r_[j + 1, j], np.r_[np.full(N - 1, 1 / step),
-                                                         np.full(N - 1, -1 / step)],
+            rows.add(np.r_[j, j], np.r_[j + 1, j], np.r_[np.full(N - 1, slew.scale),
+                                                         np.full(N - 1, -slew.scale)],
                      np.zeros(N - 1), -1.0, 1.0)
             row_keys += [("slew", int(i)) for i in j]
         # continuity: knot b + 1 = the state reached from knot b over its block
@@ -290,29 +288,19 @@ class CondensedLP:
         return r, c, v, const, lower, upper
 
     def _sample_table(self, keys):
-        """Samples, state coefficients, lower and upper bounds of the rows ``keys``."""
+        """Samples, state coefficients, lower and upper bounds of the rows ``keys``
+        (``(kind, k)``: the row of kind ``kind`` of the catalogue at sample ``k``)."""
         keys = np.asarray(keys, int).reshape(-1, 2)
         kinds = self.sample_kinds()
         which = np.searchsorted(kinds, keys[:, 0])
-        coef, lower, upper = (np.array(column)[which] for column in
-                              zip(*(self._sample_row(kind) for kind in kinds), strict=True))
+        coef = np.array([row.coef for row in self.catalogue])[which]
+        lower = np.array([row.lower for row in self.catalogue])[which]
+        upper = np.array([row.upper for row in self.catalogue])[which]
         return keys[:, 1], coef, lower, upper
 
-    def _sample_row(self, kind):
-        """State coefficients, lower and upper bound (scaled) of a sample row's kind:
-        -1 the velocity floor (Eq. 10), ``b >= 0`` state bound ``b``."""
-        lp = self.lp
-        if kind < 0:
-            s = np.zeros(self.n)
-            vel = lp.plant.velocity_index
-            s[vel] = 1.0
-            return s, lp.velocity_floor / lp.state_scale[vel], np.inf
-        cb, lo, hi = lp.state_bounds[kind]
-        r = lp.bound_scale(kind)
-        return cb * lp.state_scale / r, lo / r, hi / r
-
     def sample_kinds(self):
-        return ([-1] if self.lp.frictional else []) + list(range(len(self.lp.state_bounds)))
+        """Keys of the sample rows' kinds, ascending (:func:`ctrlfric._lp.rows.sample_rows`)."""
+        return [row.key for row in self.catalogue]
 
     def _final_rows(self, model, N):
         """Positions in ``fixed_final`` of the final conditions kept (as the banded LP)."""
@@ -326,9 +314,7 @@ class CondensedLP:
         lp = self.lp
         _, _, ia, isg, ncol = self.layout(N)
         lb, ub = np.full(ncol, -np.inf), np.full(ncol, np.inf)
-        lb[:N], ub[:N] = lp.umin / lp.input_scale, lp.umax / lp.input_scale
-        if lp.breakaway is not None:
-            lb[0] = max(lb[0], lp.breakaway / lp.input_scale)
+        lb[:N], ub[:N] = input_bounds(lp, N)
         c = np.zeros(ncol)
         lb[isg] = 0.0
         if exact:  # alpha = 1: the smallest slack sigma is 0 where the target is reachable
@@ -365,11 +351,10 @@ class CondensedLP:
         by more than ``tol``."""
         play = self.working.setdefault(N, set())
         found = []
-        for kind in self.sample_kinds():
-            s, lo, hi = self._sample_row(kind)
-            values = s @ z[:, 1:N]
-            bad = np.flatnonzero((values < lo - tol) | (values > hi + tol)) + 1
-            found += [(kind, int(k)) for k in bad if (kind, int(k)) not in play]
+        for row in self.catalogue:
+            values = row.coef @ z[:, 1:N]
+            bad = np.flatnonzero((values < row.lower - tol) | (values > row.upper + tol)) + 1
+            found += [(row.key, int(k)) for k in bad if (row.key, int(k)) not in play]
         return found
 
     def drift(self, tf, step, N, x, model, row_keys):

@@ -70,6 +70,7 @@ from .cuts import CutSet
 from .outcome import INFEASIBLE, SOLVED, SolveOutcome
 from .policy import attempt
 from .responses import DERIVATIVE_STEP, condensed_final_response, implied_rows, propagate
+from .rows import final_conditions, input_bounds, sample_rows, slew_rows
 
 __all__ = ["RestToRestLP", "SampledSolution", "condensed_final_response", "implied_rows",
            "propagate"]
@@ -237,9 +238,6 @@ class RestToRestLP:
         self.intersample = IntersampleGrid(plant.A, plant.B, plant.velocity_index)
         self.bound_grids = [IntersampleGrid(plant.A, plant.B, row=c)
                             for c, _, _ in self.state_bounds]
-        #: bounds on one state are variable bounds at the samples, not rows
-        self.single_state_bounds = {b for b, (c, _, _) in enumerate(self.state_bounds)
-                                    if np.count_nonzero(c) == 1}
         self.cuts = {}
         #: ``(N, band)``: on grid ``N`` the condensed LP adds the state-bound points
         #: between samples that a relaxation passes as rows of the same solve (exact
@@ -490,25 +488,23 @@ class RestToRestLP:
         """Rows of the state bounds at samples ``1..N-1`` and of the slew rate (scaled,
         hard: a sampled trajectory at rest or in steady motion meets them, and a slack
         column shared by thousands of rows would slow the factorisation)."""
-        V, D = self.tracked, self.state_scale
+        V = self.tracked
         nv, nz = V.size, V.size * N
         k = np.arange(1, N)
-        for b, (cb, lo, hi) in enumerate(self.state_bounds):
-            if b in self.single_state_bounds:
+        for row in sample_rows(self):
+            if row.state is not None:
                 continue  # variable bounds (build)
-            coef = (cb * D)[V] / self.bound_scale(b)
             rows = np.repeat(np.arange(N - 1), nv)
             cols = ((k - 1)[:, None] * nv + np.arange(nv)[None, :]).ravel()
-            G = sp.csr_matrix((np.tile(coef, N - 1), (rows, cols)), shape=(N - 1, nvar))
-            r = self.bound_scale(b)
-            if np.isfinite(hi):
-                yield G, np.full(N - 1, hi / r)
-            if np.isfinite(lo):
-                yield -G, np.full(N - 1, -lo / r)
-        if self.slew_rate is not None:  # |w_{k+1} - w_k| <= slew / s
-            m = self.slew_rate / self.input_scale
+            G = sp.csr_matrix((np.tile(row.coef[V], N - 1), (rows, cols)), shape=(N - 1, nvar))
+            if np.isfinite(row.upper):
+                yield G, np.full(N - 1, row.upper)
+            if np.isfinite(row.lower):
+                yield -G, np.full(N - 1, -row.lower)
+        slew = slew_rows(self)
+        if slew is not None:  # |w_{k+1} - w_k| <= slew / s
             j = np.arange(N - 1)
-            G = sp.csr_matrix((np.r_[np.full(N - 1, 1 / m), np.full(N - 1, -1 / m)],
+            G = sp.csr_matrix((np.r_[np.full(N - 1, slew.scale), np.full(N - 1, -slew.scale)],
                                (np.r_[j, j], np.r_[nz + j + 1, nz + j])), shape=(N - 1, nvar))
             yield G, np.ones(N - 1)
             yield -G, np.ones(N - 1)
@@ -622,7 +618,6 @@ class RestToRestLP:
         ``final_rows`` forces the final conditions kept (by default those
         that :func:`implied_rows` does not drop).
         """
-        plant = self.plant
         V = self.tracked
         nv = V.size
         nz = nv * N
@@ -637,38 +632,29 @@ class RestToRestLP:
         b_dyn = np.tile(bias[V], N)
         b_dyn[:nv] += As[V] @ z0
         F, h, used = self._final_rows(As, Bs, bias, z0, zf, N, nvar, used=final_rows)
-        fixed = self.fixed_final[used]
-        box = self.final_box[used]
+        final = final_conditions(self, used)
+        box, delta = final.box, final.delta
         lb = np.full(nvar, -np.inf)
         ub = np.full(nvar, np.inf)
-        lb[nz:nz + N] = self.umin / self.input_scale
-        ub[nz:nz + N] = self.umax / self.input_scale
-        if self.frictional:
-            vel = np.searchsorted(V, plant.velocity_index)
-            lb[np.arange(N - 1) * nv + vel] = self.velocity_floor / D[plant.velocity_index]
-            if self.breakaway is not None:
-                lb[nz] = max(lb[nz], self.breakaway / self.input_scale)
-        for b in sorted(self.single_state_bounds):  # c_i x_i within [lo, hi] at 1..N-1
-            cb, lo, hi = self.state_bounds[b]
-            i = int(np.flatnonzero(cb)[0])
-            pos = int(np.searchsorted(V, i))
-            lo_z, hi_z = sorted((lo / (cb[i] * D[i]), hi / (cb[i] * D[i])))
-            idx = np.arange(N - 1) * nv + pos
-            lb[idx] = np.maximum(lb[idx], lo_z)
-            ub[idx] = np.minimum(ub[idx], hi_z)
+        lb[nz:nz + N], ub[nz:nz + N] = input_bounds(self, N)
+        for row in sample_rows(self):  # one-state rows: bounds of its variables at 1..N-1
+            if row.state is not None:
+                low, high = row.state_bounds()
+                idx = np.arange(N - 1) * nv + int(np.searchsorted(V, row.state))
+                lb[idx] = np.maximum(lb[idx], low)
+                ub[idx] = np.minimum(ub[idx], high)
         lb[nz + N + 1] = 0.0
         # elastic final-state rows: final - z0 - alpha (zf - z0) = e with |e| <= sigma + box.
         # The error e is a variable so that the (dense) condensed rows are equalities:
         # same central path as inequalities on the rows themselves, better-conditioned steps
-        delta = (zf - z0)[fixed]
-        nf = fixed.size
+        nf = final.states.size
         fr = np.arange(nf)
         ncol = nvar + nf
         Fc = F.tocoo()
         A_eq = _from_triplets([(rows, cols, data), (nz + Fc.row, Fc.col, Fc.data),
                                (nz + fr, np.full(nf, nz + N), -delta),
                                (nz + fr, nvar + fr, -np.ones(nf))], nz + nf, ncol)
-        b_eq = np.concatenate([b_dyn, z0[fixed] - h])
+        b_eq = np.concatenate([b_dyn, final.z0 - h])
         # |e| <= sigma + box: e - sigma <= box and -e - sigma <= box
         parts = [(np.r_[fr, fr], np.r_[np.full(nf, nz + N + 1), nvar + fr],
                   np.r_[-np.ones(nf), np.ones(nf)]),
