@@ -46,7 +46,7 @@ _BUILTIN = {
     # exact switch times
     "refine.max_seconds": 5.0,  # time budget of cf.refine
     # stick-slip simulation
-    "simulate.max_substeps": 200_000,  # refuse longer simulations (0.2-0.6 ms a sub-step)
+    "simulate.max_substeps": 200_000,  # refuse longer simulations (cost: benchmarks/results)
     # verification
     "verify.linear_rtol": 1e-6,  # final-state error of the ZOH propagation (scaled)
     "verify.position_rtol": 1e-6,  # nonlinear final position error / L (sliding designs)

@@ -175,6 +175,8 @@ class CondensedLP:
         self.banded = set()
         #: the kinds of sample rows (:func:`ctrlfric._lp.rows.sample_rows`)
         self.catalogue = sample_rows(lp)
+        #: rounds of state-bound cuts added within the dual simplex's solves
+        self.inline_rounds = 0
 
     # ------------------------------------------------------------------
     def layout(self, N):

@@ -1,21 +1,11 @@
 """The minimum time with the user's constraint callables, through cvxpy.
 
-The fast path solves the LP of :mod:`ctrlfric._lp.sampled` directly.  The
-cvxpy backend (:mod:`ctrlfric._lp.backends.cvx`) writes the same exact LP
-(every row, scaling and cut included) as a :mod:`cvxpy` problem over its
-variables and adds what the LP cannot hold:
-
-* callables ``f(x, u, t) -> list of cvxpy.Constraint`` on the sampled
-  trajectory (:mod:`ctrlfric.model.constraints`), in physical units and the user's
-  direction of motion;
-* an objective at a fixed final time (:func:`ctrlfric.design_fixed_time`):
-  ``'fuel'`` (``sum |u_k| dt``, an LP), ``'peak'`` (``max |u_k|``, an LP) or
-  ``'energy'`` (``sum u_k^2 dt``, a QP),
-
-and solves it with Clarabel (or a cvxpy solver the user names).  cvxpy
-compiles the problem anew for every ``t_f``: about 0.1 to 0.5 s per solve at
-``N = 400``, so a minimum-time search with a callable (30 to 40 solves to
-``tf_rtol = 1e-7``) takes seconds where the fast path takes a tenth of one.
+The fast path solves the LP of :mod:`ctrlfric._lp.sampled` directly; with
+callables ``f(x, u, t) -> list of cvxpy.Constraint`` every ``t_f`` is an exact
+problem of the cvxpy backend (:mod:`ctrlfric._lp.backends.cvx`), which compiles
+anew each time: the search from the LP's minimum time (25 % steps, then
+bisection to ``tf_rtol``, 30 to 40 solves) takes seconds where the fast path
+takes a tenth of one.
 """
 
 import numpy as np

@@ -53,27 +53,27 @@ theorem): with the solution ``x`` and the row marginals ``m`` fixed,
 forward difference of the assembled matrices.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import control as ct
 import numpy as np
-import scipy.sparse as sp
 from scipy.linalg import expm
 
-from ..exceptions import InfeasibleError
-from ..model.augmentation import NoAugmentation
 from ..model.intersample import IntersampleGrid, points_per_interval
-from ..model.manoeuvre import input_span
-from .backends.standard_form import LinearProgram, SolverCache
+from .backends.standard_form import SolverCache
+from .banded import BandedForm
 from .condensed import CondensedLP
 from .cuts import CutSet
 from .outcome import INFEASIBLE, SOLVED, SolveOutcome
 from .policy import attempt
-from .responses import DERIVATIVE_STEP, condensed_final_response, implied_rows, propagate
-from .rows import final_conditions, input_bounds, sample_rows, slew_rows
+from .problem import SampledProblem
+from .responses import condensed_final_response, implied_rows, propagate
 
 __all__ = ["RestToRestLP", "SampledSolution", "condensed_final_response", "implied_rows",
            "propagate"]
+
+#: the quantities of the problem an LP reads through (``lp.x0`` is ``lp.problem.x0``)
+_PROBLEM_NAMES = frozenset(f.name for f in fields(SampledProblem)) | {"frictional"}
 
 ELASTIC_PENALTY = 1e3
 #: the exact LP counts as solved when its slack sigma <= tol (scaled rows): above the
@@ -124,6 +124,13 @@ class SampledSolution:
 
 class RestToRestLP:
     """Builder and solver of the sampled LP for one manoeuvre.
+
+    The LP of a :class:`~ctrlfric._lp.problem.SampledProblem` (its read-only
+    quantities read through the LP: ``lp.x0``, ``lp.state_scale`` ...) and what
+    changes while a design is searched: the cut rows per sample count, the
+    discretisations and Clarabel solvers kept, the condensed form with its warm
+    bases.  The constructor takes the arguments of
+    :meth:`~ctrlfric._lp.problem.SampledProblem.build`:
 
     Parameters
     ----------
@@ -177,59 +184,23 @@ class RestToRestLP:
     #: the reach LP's penalty ``rho`` on the slack (both forms)
     elastic_penalty = ELASTIC_PENALTY
 
-    def __init__(self, plant, initial_state, final_state, umin, umax, *, coulomb=None,
-                 static=None, time_scale, velocity_epsilon, breakaway_margin,
-                 solver="clarabel", tol=1e-9, state_scale=None, free_final=(),
-                 final_tolerance=None, condense=False, exact_tol=None, state_bounds=(),
-                 slew_rate=None):
-        self.plant = plant
-        self.x0 = np.asarray(initial_state, float)
-        self.xf = np.asarray(final_state, float)
-        self.umin, self.umax = float(umin), float(umax)
-        self.coulomb = coulomb
-        self.static = static
-        self.solver, self.tol = solver, tol
-        self.exact_tol = tol if exact_tol is None else exact_tol
-        nx = plant.nstates
-        self.input_scale = input_span(self.umin, self.umax)
-        length = plant.move_length(self.x0, self.xf)
-        if state_scale is None:
-            scale = plant.state_scale(length, length / time_scale)
-        else:
-            scale = np.asarray(state_scale(length, length / time_scale), dtype=float)
-        self.state_scale = scale
-        self.fixed_final = np.setdiff1d(np.arange(nx), np.asarray(free_final, dtype=int))
-        tol_box = np.zeros(nx) if final_tolerance is None else np.asarray(final_tolerance, float)
-        self.final_box = tol_box[self.fixed_final]
-        self.length = length
-        self.time_scale = time_scale
-        self.velocity_floor = velocity_epsilon * length / time_scale
-        self.frictional = coulomb is not None
-        #: force that breaks the body away: f_s plus the margin of Eq. (11)
-        self.breakaway_force = (static + breakaway_margin * self.input_scale
-                                if self.frictional else None)
-        self.breakaway = None
-        v0 = self.x0[plant.velocity_index]
-        if self.frictional and v0 == 0.0:
-            spring0 = plant.applied_force(self.x0, 0.0)
-            self.breakaway = self.breakaway_force - spring0
-            if self.breakaway > self.umax:
-                raise InfeasibleError(
-                    f"the first input must exceed {self.breakaway:g} to break the "
-                    f"frictional body away (Eq. 11), above umax = {self.umax:g}; raise umax")
-        self.state_bounds = [(np.asarray(c, float), float(lo), float(hi))
-                             for c, lo, hi in state_bounds]
-        self.slew_rate = None if slew_rate is None else float(slew_rate)
-        self._bound_scales = [float(np.max(np.abs(c * self.state_scale)))
-                              for c, _, _ in self.state_bounds]
-        if condense:
-            bounded = [int(i) for c, _, _ in self.state_bounds for i in np.flatnonzero(c)]
-            self.tracked, self.condensed = tracked_states(plant.A, plant.velocity_index,
-                                                          also=bounded)
-        else:
-            self.tracked, self.condensed = np.arange(nx), np.arange(0)
+    def __init__(self, plant, initial_state, final_state, umin, umax, **settings):
+        self._start(SampledProblem.build(plant, initial_state, final_state, umin, umax,
+                                         **settings))
+
+    @classmethod
+    def of(cls, problem):
+        """The LP of a :class:`~ctrlfric._lp.problem.SampledProblem`."""
+        lp = cls.__new__(cls)
+        lp._start(problem)
+        return lp
+
+    def _start(self, problem):
+        """The solver state around ``problem``: caches, cut rows, the condensed form."""
+        object.__setattr__(self, "problem", problem)
+        plant, nx = problem.plant, problem.plant.nstates
         self._continuous = ct.ss(plant.A, plant.B[:, None], np.eye(nx), np.zeros((nx, 1)))
-        self._pattern = {}
+        self._banded = None
         #: Clarabel solvers kept between LPs of one sparsity pattern (the banded backends')
         self.solver_cache = SolverCache()
         self._condensed = None
@@ -237,31 +208,35 @@ class RestToRestLP:
         self._cut_terms = {}
         self.intersample = IntersampleGrid(plant.A, plant.B, plant.velocity_index)
         self.bound_grids = [IntersampleGrid(plant.A, plant.B, row=c)
-                            for c, _, _ in self.state_bounds]
+                            for c, _, _ in problem.state_bounds]
         self.cuts = {}
         #: ``(N, band)``: on grid ``N`` the condensed LP adds the state-bound points
         #: between samples that a relaxation passes as rows of the same solve (exact
         #: LPs, and reach LPs with a value within ``band`` of 1); None: never
         self.inline_bound_cuts = None
-        #: rounds of such cuts added so far
-        self.inline_cut_rounds = 0
-        #: final conditions that may be dropped as implied: condensed states, no box
-        self.implied_candidates = (~np.isin(self.fixed_final, self.tracked)
-                                   & (self.final_box == 0))
+
+    def __getattr__(self, name):
+        # the problem's quantities read through the LP (lp.x0, lp.state_scale, ...)
+        if name != "problem" and name in _PROBLEM_NAMES:
+            return getattr(self.problem, name)
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
+    def __setattr__(self, name, value):
+        if name in _PROBLEM_NAMES:
+            raise AttributeError(f"{name!r} belongs to the LP's SampledProblem, which does "
+                                 "not change; build another problem instead")
+        object.__setattr__(self, name, value)
+
+    @property
+    def inline_cut_rounds(self):
+        """Rounds of state-bound cuts the condensed LP added within its solves."""
+        return 0 if self._condensed is None else self._condensed.inline_rounds
 
     @classmethod
     def for_manoeuvre(cls, manoeuvre, augmentation=None, **settings):
         """The LP of a :class:`~ctrlfric.model.manoeuvre.Manoeuvre`, mirrored to the positive
-        direction, on an :class:`~ctrlfric.model.augmentation.Augmentation`.
-
-        Parameters
-        ----------
-        manoeuvre : Manoeuvre
-        augmentation : Augmentation, optional
-            Default: none (the physical plant).
-        **settings
-            ``velocity_epsilon``, ``breakaway_margin``, ``solver``, ``tol``,
-            ``exact_tol`` as in the constructor.
+        direction, on an :class:`~ctrlfric.model.augmentation.Augmentation`
+        (:meth:`ctrlfric._lp.problem.SampledProblem.for_manoeuvre`).
 
         Examples
         --------
@@ -272,15 +247,7 @@ class RestToRestLP:
         >>> lp.xf, (lp.umin, lp.umax)
         (array([1., 1., 0., 0.]), (-1.0, 1.0))
         """
-        aug = NoAugmentation(manoeuvre.plant) if augmentation is None else augmentation
-        frictional = manoeuvre.friction is not None
-        return cls(aug.plant, aug.extend(manoeuvre.mirror(manoeuvre.initial_state)),
-                   aug.extend(manoeuvre.mirror(manoeuvre.final_state)), manoeuvre.lower,
-                   manoeuvre.upper, coulomb=manoeuvre.coulomb if frictional else None,
-                   static=manoeuvre.static if frictional else None,
-                   time_scale=manoeuvre.time_scale, state_scale=aug.state_scale,
-                   free_final=aug.free_final, final_tolerance=aug.final_tolerance(),
-                   condense=aug.condense, **settings)
+        return cls.of(SampledProblem.for_manoeuvre(manoeuvre, augmentation, **settings))
 
     # ------------------------------------------------------------------
     def cut_set(self, N, dt):
@@ -354,7 +321,7 @@ class RestToRestLP:
 
     def bound_scale(self, b):
         """``r = max |c_i D_i|`` of state bound ``b``: its rows are divided by it."""
-        return self._bound_scales[b]
+        return self.problem.bound_scales[b]
 
     def cut_terms(self, tf, N, keys=False):
         """The cut rows at ``N`` as ``state_coef . z_k + input_coef w_k + sigma >= bound``.
@@ -458,58 +425,6 @@ class RestToRestLP:
         return (np.asarray(k, int), np.asarray(state_coef, float).reshape(-1, n),
                 np.asarray(input_coef, float), np.asarray(bound, float))
 
-    def _cut_rows(self, tf, N, nvar):
-        """Elastic inequality rows ``A x <= b`` beyond the paper's (scaled), or None.
-
-        The cuts at ``N`` (:meth:`cut_terms`), the state bounds at the samples
-        and the slew-rate rows, on the banded LP's variables.
-        """
-        if not (self.cuts.get(N) or self.state_bounds or self.slew_rate is not None):
-            return None
-        V, D = self.tracked, self.state_scale
-        nv, nz = V.size, V.size * N
-        k, state_coef, input_coef, bound = self.cut_terms(tf, N)
-        m = k.size
-        # state_coef . z_k + input_coef w_k + sigma >= bound, written as -(...) <= -bound
-        inner = np.flatnonzero(k > 0)
-        rows = np.r_[np.repeat(inner, nv), np.arange(m), np.arange(m)]
-        cols = np.r_[((k[inner] - 1)[:, None] * nv + np.arange(nv)).ravel(), nz + k,
-                     np.full(m, nz + N + 1)]
-        vals = np.r_[-state_coef[inner][:, V].ravel(), -input_coef, -np.ones(m)]
-        const = np.where(k == 0, state_coef @ (self.x0 / D), 0.0)
-        A = sp.csr_matrix((vals, (rows, cols)), shape=(m, nvar))
-        blocks, rhs = [A], [const - bound]
-        for block, bound in self._path_rows(N, nvar):
-            blocks.append(block)
-            rhs.append(bound)
-        return sp.vstack(blocks, format="csr"), np.concatenate(rhs)
-
-    def _path_rows(self, N, nvar):
-        """Rows of the state bounds at samples ``1..N-1`` and of the slew rate (scaled,
-        hard: a sampled trajectory at rest or in steady motion meets them, and a slack
-        column shared by thousands of rows would slow the factorisation)."""
-        V = self.tracked
-        nv, nz = V.size, V.size * N
-        k = np.arange(1, N)
-        for row in sample_rows(self):
-            if row.state is not None:
-                continue  # variable bounds (build)
-            rows = np.repeat(np.arange(N - 1), nv)
-            cols = ((k - 1)[:, None] * nv + np.arange(nv)[None, :]).ravel()
-            G = sp.csr_matrix((np.tile(row.coef[V], N - 1), (rows, cols)), shape=(N - 1, nvar))
-            if np.isfinite(row.upper):
-                yield G, np.full(N - 1, row.upper)
-            if np.isfinite(row.lower):
-                yield -G, np.full(N - 1, -row.lower)
-        slew = slew_rows(self)
-        if slew is not None:  # |w_{k+1} - w_k| <= slew / s
-            j = np.arange(N - 1)
-            G = sp.csr_matrix((np.r_[np.full(N - 1, slew.scale), np.full(N - 1, -slew.scale)],
-                               (np.r_[j, j], np.r_[nz + j + 1, nz + j])), shape=(N - 1, nvar))
-            yield G, np.ones(N - 1)
-            yield -G, np.ones(N - 1)
-
-    # ------------------------------------------------------------------
     def discretize(self, dt):
         """ZOH matrices ``(A_d, B_d)`` for step ``dt`` (Eq. 4), via python-control.
 
@@ -537,24 +452,6 @@ class RestToRestLP:
         self._steps[float(dt)] = (Ad, Bd)
         return Ad, Bd
 
-    def _dynamics_pattern(self, N):
-        """Row/column indices of the dynamics equality block (cached per N)."""
-        if N in self._pattern:
-            return self._pattern[N]
-        nv = self.tracked.size
-        nz = nv * N
-        ident = np.arange(nz)
-        blk = np.arange(1, N)  # row blocks with a previous-state term
-        ii, jj = np.meshgrid(np.arange(nv), np.arange(nv), indexing="ij")
-        a_rows = (blk[:, None, None] * nv + ii[None]).ravel()
-        a_cols = ((blk[:, None, None] - 1) * nv + jj[None]).ravel()
-        b_rows = np.arange(nz)
-        b_cols = nz + np.repeat(np.arange(N), nv)
-        rows = np.concatenate([ident, a_rows, b_rows])
-        cols = np.concatenate([ident, a_cols, b_cols])
-        self._pattern[N] = (rows, cols)
-        return rows, cols
-
     def scaled_model(self, tf, N):
         """Scaled ZOH model ``z_{k+1} = As z_k + Bs u_k + bias`` of every state."""
         Ad, Bd = self.discretize(tf / N)
@@ -563,42 +460,6 @@ class RestToRestLP:
         Bs = Bd * self.input_scale / D
         bias = -Bd * (self.coulomb or 0.0) / D
         return As, Bs, bias
-
-    def _final_rows(self, As, Bs, bias, z0, zf, N, nvar, used=None):
-        """Final values of the fixed states as ``F @ vars + h`` (scaled).
-
-        Tracked states are the last block of state variables; condensed ones
-        are ``E (As^N z0 + sum_k As^(N-1-k) (Bs u_k + bias))``.  Condensed
-        conditions implied by the others are dropped (see
-        :func:`implied_rows`).  Returns ``F``, ``h`` and the positions in
-        ``fixed_final`` of the rows kept.
-        """
-        fixed = self.fixed_final
-        nv = self.tracked.size
-        nz = nv * N
-        in_tracked = np.isin(fixed, self.tracked)
-        keep = used
-        used = np.arange(fixed.size)
-        h = np.zeros(fixed.size)
-        G = None
-        if not in_tracked.all():
-            G, h = condensed_final_response(As, Bs, bias, z0, N, fixed)
-            if keep is None:
-                used = self.kept_final_rows(G, h)
-            else:  # the same rows as an earlier build (the derivative's moved LP)
-                used = np.asarray(keep)
-        ft = np.flatnonzero(in_tracked[used])
-        position = np.searchsorted(self.tracked, fixed[used][ft])
-        F = sp.csr_matrix((np.ones(ft.size), (ft, nz - nv + position)),
-                          shape=(used.size, nvar))
-        fc = np.flatnonzero(~in_tracked[used])
-        if fc.size:
-            rows = np.repeat(fc, N)
-            cols = np.tile(nz + np.arange(N), fc.size)
-            F = F + sp.csr_matrix((G[used][fc].ravel(), (rows, cols)), shape=(used.size, nvar))
-        hu = h[used].copy()
-        hu[ft] = 0.0
-        return F, hu, used
 
     def kept_final_rows(self, G, h):
         """Positions in ``fixed_final`` of the final conditions kept, both LP forms.
@@ -613,72 +474,15 @@ class RestToRestLP:
         return np.flatnonzero(~implied_rows(G, offsets, candidates=self.implied_candidates))
 
     def build(self, tf, N, exact=False, final_rows=None):
-        """Assemble the scaled LP at final time ``tf`` with ``N`` samples.
+        """The banded LP at ``tf`` (:meth:`ctrlfric._lp.banded.BandedForm.build`)."""
+        return self.banded_form.build(tf, N, exact=exact, final_rows=final_rows)
 
-        ``final_rows`` forces the final conditions kept (by default those
-        that :func:`implied_rows` does not drop).
-        """
-        V = self.tracked
-        nv = V.size
-        nz = nv * N
-        nvar = nz + N + 2  # tracked states x_2..x_{N+1}, inputs, alpha, sigma (then e)
-        As, Bs, bias = self.scaled_model(tf, N)
-        D = self.state_scale
-        z0 = self.x0 / D
-        zf = self.xf / D
-        Avv = As[np.ix_(V, V)]
-        rows, cols = self._dynamics_pattern(N)
-        data = np.concatenate([np.ones(nz), np.tile(-Avv.ravel(), N - 1), np.tile(-Bs[V], N)])
-        b_dyn = np.tile(bias[V], N)
-        b_dyn[:nv] += As[V] @ z0
-        F, h, used = self._final_rows(As, Bs, bias, z0, zf, N, nvar, used=final_rows)
-        final = final_conditions(self, used)
-        box, delta = final.box, final.delta
-        lb = np.full(nvar, -np.inf)
-        ub = np.full(nvar, np.inf)
-        lb[nz:nz + N], ub[nz:nz + N] = input_bounds(self, N)
-        for row in sample_rows(self):  # one-state rows: bounds of its variables at 1..N-1
-            if row.state is not None:
-                low, high = row.state_bounds()
-                idx = np.arange(N - 1) * nv + int(np.searchsorted(V, row.state))
-                lb[idx] = np.maximum(lb[idx], low)
-                ub[idx] = np.minimum(ub[idx], high)
-        lb[nz + N + 1] = 0.0
-        # elastic final-state rows: final - z0 - alpha (zf - z0) = e with |e| <= sigma + box.
-        # The error e is a variable so that the (dense) condensed rows are equalities:
-        # same central path as inequalities on the rows themselves, better-conditioned steps
-        nf = final.states.size
-        fr = np.arange(nf)
-        ncol = nvar + nf
-        Fc = F.tocoo()
-        A_eq = _from_triplets([(rows, cols, data), (nz + Fc.row, Fc.col, Fc.data),
-                               (nz + fr, np.full(nf, nz + N), -delta),
-                               (nz + fr, nvar + fr, -np.ones(nf))], nz + nf, ncol)
-        b_eq = np.concatenate([b_dyn, final.z0 - h])
-        # |e| <= sigma + box: e - sigma <= box and -e - sigma <= box
-        parts = [(np.r_[fr, fr], np.r_[np.full(nf, nz + N + 1), nvar + fr],
-                  np.r_[-np.ones(nf), np.ones(nf)]),
-                 (nf + np.r_[fr, fr], np.r_[np.full(nf, nz + N + 1), nvar + fr],
-                  -np.ones(2 * nf))]
-        b_ub = [box, box]
-        cut = self._cut_rows(tf, N, nvar)
-        if cut is not None:
-            Cc = cut[0].tocoo()
-            parts.append((2 * nf + Cc.row, Cc.col, Cc.data))
-            b_ub.append(cut[1])
-        b_ub = np.concatenate(b_ub)
-        A_ub = _from_triplets(parts, b_ub.size, ncol)
-        lb = np.concatenate([lb, np.full(nf, -np.inf)])
-        ub = np.concatenate([ub, np.full(nf, np.inf)])
-        c = np.zeros(nvar + nf)
-        if exact:  # alpha = 1: the smallest slack sigma is 0 where the target is reachable
-            lb[nz + N] = ub[nz + N] = 1.0
-            c[nz + N + 1] = 1.0
-        else:
-            c[nz + N] = -1.0
-            c[nz + N + 1] = ELASTIC_PENALTY
-        return LinearProgram(c=c, A_eq=A_eq, b_eq=b_eq, A_ub=A_ub, b_ub=b_ub, lb=lb, ub=ub,
-                             final_rows=used)
+    @property
+    def banded_form(self):
+        """The :class:`~ctrlfric._lp.banded.BandedForm` of this LP (made on first use)."""
+        if self._banded is None:
+            self._banded = BandedForm(self)
+        return self._banded
 
     def solve(self, tf, N, exact=False, derivative=False, solver=None, time_limit=None):
         """Solve the LP at ``tf``; return a :class:`SampledSolution`.
@@ -725,22 +529,7 @@ class RestToRestLP:
             Exact form with a slack ``sigma`` above ``EXACT_TOLERANCE`` (the
             target is missed); the error carries ``slack``.
         """
-        return self.banded_outcome(x, tf, N, exact, status, iterations).result()
-
-    def banded_outcome(self, x, tf, N, exact, status="", iterations=0, backend=""):
-        """The :class:`~ctrlfric._lp.outcome.SolveOutcome` of the banded LP's variables
-        ``x`` at ``tf`` (see :meth:`sampled_outcome`)."""
-        nv = self.tracked.size
-        nz = nv * N
-        u = x[nz:nz + N]
-        z = np.empty((self.plant.nstates, N + 1))
-        z[:, 0] = self.x0 / self.state_scale
-        z[self.tracked, 1:] = x[:nz].reshape(N, nv).T
-        if self.condensed.size:
-            As, Bs, bias = self.scaled_model(tf, N)
-            z[self.condensed] = propagate(As, Bs, bias, z[:, 0], u)[self.condensed]
-        return self.sampled_outcome(tf, N, exact, u, z, x[nz + N], x[nz + N + 1], status,
-                                    iterations, backend)
+        return self.banded_form.outcome(x, tf, N, exact, status, iterations).result()
 
     def sampled_outcome(self, tf, N, exact, u, z, alpha, sigma, status, iterations,
                         backend=""):
@@ -770,60 +559,3 @@ class RestToRestLP:
                       self.input_scale)
         fixed = self.fixed_final
         return float(np.max(np.abs(z[fixed, -1] - (self.xf / self.state_scale)[fixed])))
-
-    def value_derivative(self, lp, out, tf, N):
-        """``dphi/dt_f`` of the reach LP from its marginals (envelope theorem).
-
-        ``phi = -c x*``; moving ``t_f`` changes the rows ``A x - b`` only, so
-        ``dphi/dt_f = m_eq . dr_eq/dt_f + m_ub . dr_ub/dt_f`` at fixed ``x*``.
-        """
-        step = DERIVATIVE_STEP * tf
-        moved = self.build(tf + step, N, final_rows=lp.final_rows)
-        x = out.x
-        d_eq = ((moved.A_eq @ x - moved.b_eq) - (lp.A_eq @ x - lp.b_eq)) / step
-        d_ub = ((moved.A_ub @ x - moved.b_ub) - (lp.A_ub @ x - lp.b_ub)) / step
-        return float(out.marginals_eq @ d_eq + out.marginals_ub @ d_ub)
-
-
-def _from_triplets(parts, nrows, ncols):
-    """CSR matrix of the COO parts ``(rows, cols, values)`` (one conversion, no stacking)."""
-    rows, cols, vals = (np.concatenate([np.asarray(p[i]) for p in parts]) for i in range(3))
-    return sp.csr_matrix((vals, (rows, cols)), shape=(nrows, ncols))
-
-
-def tracked_states(A, velocity_index, also=()):
-    """Split the states into those the velocity depends on and the others.
-
-    Parameters
-    ----------
-    A : ndarray
-        Continuous state matrix.
-    velocity_index : int
-        State whose trajectory is constrained (the frictional velocity).
-    also : sequence of int, optional
-        Further states whose trajectory is constrained (state bounds).
-
-    Returns
-    -------
-    tracked, condensed : ndarray of int
-        ``tracked``: the velocity state and every state that drives it,
-        directly or through others (the closure of ``A``'s nonzero pattern);
-        ``condensed``: the rest, which no tracked state depends on.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> A = np.array([[0, 1, 0], [-1, 0, 0], [1, 0, -1]])
-    >>> tracked_states(A, 1)
-    (array([0, 1]), array([2]))
-    """
-    drives = np.asarray(A) != 0
-    tracked = np.zeros(drives.shape[0], dtype=bool)
-    tracked[velocity_index] = True
-    tracked[list(also)] = True
-    while True:
-        grown = tracked | drives[tracked].any(axis=0)
-        if (grown == tracked).all():
-            break
-        tracked = grown
-    return np.flatnonzero(tracked), np.flatnonzero(~tracked)

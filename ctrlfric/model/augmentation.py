@@ -42,7 +42,7 @@ class Augmentation(Protocol):
         States whose final value is not constrained.
     condense : bool
         The extra states are only constrained at ``t_f`` and never feed back,
-        so the LP may condense them (:func:`ctrlfric._lp.sampled.tracked_states`).
+        so the LP may condense them (:func:`ctrlfric._lp.problem.tracked_states`).
     """
 
     plant: FrictionalPlant

@@ -368,7 +368,7 @@ def friction_response(sys, time, inputs, friction=None, initial_state=0, *, x0=N
         Bad grid, inputs or state, or an unknown method; or a simulation of
         more sub-steps (``16`` a period of the fastest mode) than
         ``ctrlfric.config`` ``'simulate.max_substeps'`` (200,000 by default,
-        at 0.2-0.6 ms each) and 16 a grid interval: an input held for many
+        a minute or two of simulation) and 16 a grid interval: an input held for many
         periods of a fast mode (a grid that resolves the mode needs at most
         8 an interval).
 

@@ -6,7 +6,7 @@ form is a solver of the standard form of
 :mod:`ctrlfric._lp.backends.standard_form`.  The answer becomes a
 :class:`~ctrlfric._lp.outcome.SolveOutcome`, with ``dphi/dt_f`` from the row
 marginals where the reach form asks for it (envelope theorem,
-:meth:`~ctrlfric._lp.sampled.RestToRestLP.value_derivative`).
+:meth:`~ctrlfric._lp.banded.BandedForm.value_derivative`).
 """
 
 from ..outcome import FAILED, INFEASIBLE, SolveOutcome
@@ -37,7 +37,7 @@ def solve_banded(lp, tf, N, *, exact, derivative, time_limit, name, standard):
     -------
     SolveOutcome
     """
-    program = lp.build(tf, N, exact=exact)
+    program = lp.banded_form.build(tf, N, exact=exact)
     out = run_standard(standard, program, lp.exact_tol if exact else lp.tol, polish=exact,
                        cache=lp.solver_cache, time_limit=time_limit)
     if out.status == "infeasible":
@@ -48,7 +48,7 @@ def solve_banded(lp, tf, N, *, exact, derivative, time_limit, name, standard):
         return SolveOutcome(FAILED, float(tf), backend=name, message=(
             f"the LP solver {name!r} failed at t_f = {tf:.6g} s, N = {N}: {out.message}; "
             f"{advice} a different num_samples"))
-    outcome = lp.banded_outcome(out.x, tf, N, exact, out.message, out.iterations, backend=name)
+    outcome = lp.banded_form.outcome(out.x, tf, N, exact, out.message, out.iterations, backend=name)
     if outcome.solved and derivative and not exact and out.marginals_eq is not None:
-        outcome.solution.dphi_dtf = lp.value_derivative(program, out, tf, N)
+        outcome.solution.dphi_dtf = lp.banded_form.value_derivative(program, out, tf, N)
     return outcome

@@ -12,8 +12,8 @@ and cut included, :meth:`ctrlfric._lp.sampled.RestToRestLP.build`) as a
   ``'energy'`` (``sum u_k^2 dt``, a QP),
 
 and solves it with Clarabel (or a cvxpy solver the user names).  cvxpy
-compiles the problem anew for every ``t_f``: about 0.1 to 0.5 s per solve at
-``N = 400``.
+compiles the problem anew for every ``t_f``, so a solve takes tenths of a
+second at ``N = 400`` (benchmarks/results/engine_measurements_*.txt).
 """
 
 import warnings
@@ -87,7 +87,7 @@ def solve(lp, tf, N, *, exact=True, derivative=False, time_limit=None, manoeuvre
     CtrlfricError
         A callable returned something that is not a list of cvxpy constraints.
     """
-    data = lp.build(tf, N, exact=True)
+    data = lp.banded_form.build(tf, N, exact=True)
     v = cp.Variable(data.c.size)
     nz = lp.tracked.size * N
     cons = [data.A_eq @ v == data.b_eq]
@@ -132,5 +132,5 @@ def solve(lp, tf, N, *, exact=True, derivative=False, time_limit=None, manoeuvre
     if status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) or v.value is None:
         return SolveOutcome(FAILED, float(tf), backend=NAME,
                             message=f"cvxpy's solver failed at t_f = {tf:.6g} s: status {status}")
-    return lp.banded_outcome(np.asarray(v.value), tf, N, True, f"cvxpy: {status}",
+    return lp.banded_form.outcome(np.asarray(v.value), tf, N, True, f"cvxpy: {status}",
                              backend=NAME)

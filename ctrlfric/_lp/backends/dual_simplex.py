@@ -41,7 +41,7 @@ NAME = "highs-condensed"
 #: rows in play above which a grid is handed to the banded interior-point LP, as a
 #: fraction of the sample rows there are (N - 1 of every kind: the velocity floor, each
 #: state bound).  Rows hold at most K + n entries, so even all of them keep the simplex
-#: faster than the banded LP (1089 floor rows at N = 1600: 0.27 s against 0.39 s)
+#: faster than the banded LP (measured: benchmarks/results/engine_measurements_*.txt)
 MAX_ROW_FRACTION = 1.0
 #: rounds of row generation in one solve before the grid is handed over (sample rows
 #: and, near the minimum time, state-bound cuts: 7 rounds at most on bench_constraints)
@@ -159,7 +159,7 @@ def solve_form(form, tf, N, exact=False, derivative=False, time_limit=None):
             added.append((form.sample_rows(new, model, N), [("sample",) + k for k in new]))
         if cuts:  # cuts only remove inputs: the LP's earlier answers stay bounds
             lp.add_cuts(N, tf / N, bounds=cuts)
-            lp.inline_cut_rounds += 1
+            form.inline_rounds += 1
             *terms, names = lp.bound_cut_terms(tf, N, cuts)
             added.append((form.cut_rows(model, N, *terms), [("cut",) + k for k in names]))
         for (r, cc, v, cn, lo, hi), new_keys in added:
@@ -234,12 +234,13 @@ def _load(A, const, lower, upper, c, lb, ub, tol, time_limit):
     h.setOptionValue("presolve", "off")
     h.setOptionValue("threads", 1)  # sweeps run designs in parallel processes
     h.setOptionValue("simplex_scale_strategy", 0)
-    # Devex pricing: on the constrained designs of bench_constraints it takes 10-25 % less
-    # simplex time than HiGHS's default choice (steepest edge), the same on the paper's
+    # Devex pricing: less simplex time than HiGHS's default (steepest edge) on the
+    # constrained designs of bench_constraints, the same on the paper's (measured:
+    # benchmarks/results/engine_measurements_*.txt)
     h.setOptionValue("simplex_dual_edge_weight_strategy", 1)
-    # a struggling simplex stops instead of running on (49,000 pivots, 18 s, seen on an
-    # ill-conditioned grid): no solve on bench_constraints takes more than 1.0 a column
-    # and row
+    # a struggling simplex stops instead of running on (tens of thousands of pivots were
+    # seen on an ill-conditioned grid): no solve of bench_constraints needs more than 1.0
+    # a column and row
     h.setOptionValue("simplex_iteration_limit", int(ITERATION_LIMIT * (c.size + A.shape[0])))
     h.setOptionValue("primal_feasibility_tolerance", tol)
     h.setOptionValue("dual_feasibility_tolerance", tol)
@@ -250,8 +251,8 @@ def _load(A, const, lower, upper, c, lb, ub, tol, time_limit):
 
 
 def _pass_model(h, A, row_lower, row_upper, c, lb, ub):
-    """Hand HiGHS the LP as arrays: 0.35 ms at N = 400, where filling a ``HighsLp``
-    field by field costs 1.4 ms (that is the fallback)."""
+    """Hand HiGHS the LP as arrays (a quarter of the time of filling a ``HighsLp`` field
+    by field, which is the fallback; measured: benchmarks/results/engine_measurements_*)."""
     rowwise = highspy.MatrixFormat.kRowwise
     try:
         status = h.passModel(c.size, A.shape[0], A.nnz, int(rowwise),

@@ -1,0 +1,89 @@
+"""The engine's structure: a frozen problem, one budget, one policy, typed outcomes."""
+
+import numpy as np
+import pytest
+
+import ctrlfric as cf
+import ctrlfric._lp.backends.clarabel as clarabel
+from ctrlfric._lp.budget import Budget, OutOfSolves, OutOfTime
+from ctrlfric._lp.outcome import FAILED, INFEASIBLE, SolveOutcome
+from ctrlfric._lp.policy import SolvePolicy
+from ctrlfric._lp.rows import sample_rows
+from ctrlfric._lp.sampled import RestToRestLP
+from ctrlfric._lp.search import minimum_time
+
+
+def _oscillator_lp(solver="clarabel", **kw):
+    plant = cf.plant.frictional_plant(cf.mass_spring_chain([1, 1], 1.0))
+    return RestToRestLP(plant, [0, 0, 0, 0], [1, 1, 0, 0], -1, 1, time_scale=2.0,
+                        velocity_epsilon=1e-6, breakaway_margin=1e-6, solver=solver, **kw)
+
+
+def test_the_sampled_problem_is_frozen():
+    lp = _oscillator_lp()
+    with pytest.raises(AttributeError, match="SampledProblem"):
+        lp.x0 = np.zeros(4)
+    with pytest.raises(ValueError, match="read-only"):
+        lp.state_scale[0] = 1.0
+    with pytest.raises(ValueError, match="read-only"):
+        lp.problem.xf[0] = 2.0
+    assert lp.xf.tolist() == [1.0, 1.0, 0.0, 0.0]  # unchanged
+    lp.inline_bound_cuts = (200, 1e-3)  # the solver's state may change
+    with pytest.raises(AttributeError):
+        lp.no_such_thing  # noqa: B018
+
+
+def test_one_budget_counts_every_lp_and_names_the_real_total():
+    lp = _oscillator_lp()
+    budget = Budget(4, None)
+    with pytest.raises(OutOfSolves, match="budget of 4 LPs"):
+        minimum_time(lp, 200, 2.0, budget=budget)
+    assert budget.used == 4
+    # a refusal of the design names the design's own budget, not what was left of it
+    with pytest.raises(cf.InfeasibleError, match="budget of 3 LPs"):
+        cf.design_rest_to_rest(cf.mass_spring_chain([1, 1], 1.0), [1, 1, 0, 0], umax=1,
+                               num_samples=200, max_lp_solves=3)
+
+
+def test_running_out_of_time_passes_through_the_coarse_grids():
+    # the coarse grid's failures are skipped (they say nothing of the fine grid), but the
+    # time limit is the search's answer, recognised by its type, not by its text
+    lp = _oscillator_lp()
+    with pytest.raises(OutOfTime, match="time limit"):
+        minimum_time(lp, 400, 2.0, budget=Budget(None, 0.0, start=0.0))
+
+
+def test_a_failed_lp_falls_back_to_highs_and_spends_two_lps(monkeypatch):
+    calls = []
+
+    def failing(lp, tf, N, **kw):
+        calls.append(tf)
+        return SolveOutcome(FAILED, tf, message="forced failure", backend="clarabel")
+
+    monkeypatch.setattr(clarabel, "solve", failing)
+    monkeypatch.setitem(cf._lp.backends.BANDED, "clarabel", clarabel)
+    lp = _oscillator_lp()
+    policy = SolvePolicy(lp, Budget(10, None))
+    out = policy.exact(4.3, 200)
+    assert calls == [4.3] and out.solved and out.backend == "highs"
+    assert policy.budget.used == 2
+    # below the minimum time the exact LP's miss is evidence (a slack), not a failure
+    miss = policy.exact(4.0, 200)
+    assert miss.status == INFEASIBLE and miss.evidence and miss.slack > 0
+
+
+def test_both_forms_take_the_sample_rows_from_one_catalogue():
+    plant = cf.plant.frictional_plant(cf.mass_spring_chain([1.0, 1.0], 1.0))
+    kw = dict(coulomb=0.1, static=0.2, time_scale=4.0, velocity_epsilon=1e-6,
+              breakaway_margin=1e-6, state_bounds=[([-1, 1, 0, 0], -0.3, 0.3)])
+    banded = RestToRestLP(plant, [0] * 4, [1, 1, 0, 0], -1, 1, solver="clarabel", **kw)
+    auto = RestToRestLP(plant, [0] * 4, [1, 1, 0, 0], -1, 1, solver="auto", **kw)
+    rows = sample_rows(banded)
+    assert [r.key for r in rows] == [-1, 0] == auto.condensed_form.sample_kinds()
+    a, b = auto.solve(6.0, 120, exact=True), banded.solve(6.0, 120, exact=True)
+    # each answer meets the catalogue's rows at every sample, propagated here
+    for sol, lp in ((a, auto), (b, banded)):
+        z = sol.states / lp.state_scale[:, None]
+        for row in rows:
+            values = row.coef @ z[:, 1:-1]
+            assert values.min() >= row.lower - 1e-7 and values.max() <= row.upper + 1e-7
