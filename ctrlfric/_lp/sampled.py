@@ -129,56 +129,18 @@ class RestToRestLP:
     quantities read through the LP: ``lp.x0``, ``lp.state_scale`` ...) and what
     changes while a design is searched: the cut rows per sample count, the
     discretisations and Clarabel solvers kept, the condensed form with its warm
-    bases.  The constructor takes the arguments of
-    :meth:`~ctrlfric._lp.problem.SampledProblem.build`:
+    bases.
 
     Parameters
     ----------
     plant : FrictionalPlant
-        Continuous plant (see :func:`ctrlfric.model.plant.frictional_plant`).
     initial_state, final_state : ndarray
-        Boundary states (Eq. 5); the frictional body moves in the positive
-        direction (the caller mirrors negative moves).
     umin, umax : float
-        Input bounds (Eq. 13 or 16).
-    coulomb, static : float
-        Friction forces; ``None`` for the frictionless problem, which then has
-        no velocity or breakaway constraint.
-    time_scale : float
-        Reference time ``T`` of the manoeuvre used for scaling.
-    velocity_epsilon : float
-        ``eps`` of Eq. (10) relative to ``L / T``.
-    breakaway_margin : float
-        ``eps`` of Eq. (11) relative to ``max(|umin|, |umax|)``.
-    solver, tol : str, float
-        LP backend and its absolute tolerance: ``'auto'`` (the condensed form
-        of :mod:`ctrlfric._lp.condensed` first, the banded one by Clarabel where it
-        defers), or a banded backend of :mod:`ctrlfric._lp.backends`
-        (``'clarabel'``, the default here, or ``'highs'``).
-    exact_tol : float, optional
-        Tolerance of the exact LP (default ``tol``).  The dynamics rows'
-        residuals add up over the ``N`` steps in the final state of the
-        propagated input, so the design LP is solved more tightly.
-    free_final : sequence of int, optional
-        States whose final value is left free (see
-        :attr:`ctrlfric.model.sensitivity.SensitivityModel.free_final`).
-    final_tolerance : ndarray, optional
-        Per-state half-width of the final box, in scaled units (0: exact,
-        the default); used by the range-robust design.
-    state_scale : callable, optional
-        ``state_scale(L, L / T)`` returns the scale of every state; default:
-        ``L`` for positions and ``L / T`` for velocities of a mechanical
-        plant, ``L`` for every state otherwise.
-    condense : bool, optional
-        Condense the states that the frictional velocity does not depend on
-        into final rows (see the module notes).  For models whose final
-        conditions are independent, such as sensitivity models.
-    state_bounds : sequence of (ndarray, float, float), optional
-        ``(c, lower, upper)``: ``lower <= c . x <= upper`` at samples ``1..N-1``
-        (in this LP's coordinates, ``c`` over all of its states) and, through
-        cuts, between the samples (:class:`ctrlfric.StateBound`).
-    slew_rate : float, optional
-        Largest ``|u_{k+1} - u_k|`` (:class:`ctrlfric.SlewRate`).
+    **settings
+        The rest of the arguments of
+        :meth:`~ctrlfric._lp.problem.SampledProblem.build` (friction, time
+        scale, ``eps`` of Eqs. 10-11, solver and tolerances, augmentation,
+        state bounds, slew rate), documented there.
     """
 
     #: the reach LP's penalty ``rho`` on the slack (both forms)

@@ -19,7 +19,7 @@ import numpy as np
 
 from .export import Tabular, html_table
 
-__all__ = ["Result", "designs_verified"]
+__all__ = ["Result", "StudyResult"]
 
 
 def _text(value):
@@ -82,16 +82,29 @@ class Result(Tabular):
         return self.summary()
 
 
-def designs_verified(designs):
-    """``(success, message)`` of a study: every design it made passed its verification.
+class StudyResult(Result):
+    """A result of many designs (``designs``): it succeeds where every one of them passed
+    its verification.
 
     Examples
     --------
     >>> from types import SimpleNamespace as Design
-    >>> designs_verified([Design(success=True), Design(success=False)])
+    >>> class Study(StudyResult):
+    ...     designs = [Design(success=True), Design(success=False)]
+    >>> Study().success, Study().message
     (False, '1 of 2 designs failed their verification')
     """
-    failed = sum(not d.success for d in designs)
-    if failed:
-        return False, f"{failed} of {len(designs)} designs failed their verification"
-    return True, f"all {len(designs)} designs verified"
+
+    @property
+    def success(self):
+        return all(d.success for d in self.designs)
+
+    @property
+    def message(self):
+        failed = sum(not d.success for d in self.designs)
+        if failed:
+            return f"{failed} of {len(self.designs)} designs failed their verification"
+        return f"all {len(self.designs)} designs verified"
+
+    #: in a notebook: the study's table
+    _repr_html_ = Tabular._repr_html_

@@ -6,9 +6,9 @@ import numpy as np
 
 from ..baseline import rigid_body_pulse
 from ..design import rigid_translation
-from ..io.export import Tabular, with_units
+from ..io.export import with_units
 from ..io.progress import progress_bar
-from ..io.protocol import Result, designs_verified
+from ..io.protocol import StudyResult
 from ..model.plant import chain_from_statespace
 from ..plots import pulse_comparison_plot
 from ..pulses import PulseSequence
@@ -22,7 +22,7 @@ __all__ = ["compare_pulse_designs", "PulseComparison"]
 
 
 @dataclass
-class PulseComparison(Result):
+class PulseComparison(StudyResult):
     """Three pulse inputs on the nominal plant and with a stiffness error.
 
     Attributes
@@ -68,17 +68,6 @@ class PulseComparison(Result):
     designs: list = field(default_factory=list, repr=False)
 
     title = "ctrlfric pulse comparison (Figure 16)"
-    #: in a notebook: the table of inputs and plants
-    _repr_html_ = Tabular._repr_html_
-
-    @property
-    def success(self):
-        return designs_verified(self.designs)[0]
-
-    @property
-    def message(self):
-        return designs_verified(self.designs)[1]
-
     def summary_rows(self):
         """Each input's residual energy on each plant."""
         return [(f"{name}: residual energy [J]", self.residual_energy[i])

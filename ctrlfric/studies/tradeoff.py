@@ -11,8 +11,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..config import get
-from ..io.export import Tabular, with_units
-from ..io.protocol import Result, designs_verified
+from ..io.export import with_units
+from ..io.protocol import StudyResult
 from ..model.robust import RangeRobustness
 from ..plots import tradeoff_plot
 from ..validation import sample_count
@@ -24,7 +24,7 @@ __all__ = ["RobustTradeoff", "robust_tradeoff"]
 
 
 @dataclass
-class RobustTradeoff(Result):
+class RobustTradeoff(StudyResult):
     """Final time against worst-case residual energy (range-robust vs sensitivity).
 
     Attributes
@@ -59,17 +59,6 @@ class RobustTradeoff(Result):
     designs: list
 
     title = "ctrlfric range-robust trade-off"
-    #: in a notebook: the table of designs
-    _repr_html_ = Tabular._repr_html_
-
-    @property
-    def success(self):
-        return designs_verified(self.designs)[0]
-
-    @property
-    def message(self):
-        return designs_verified(self.designs)[1]
-
     def summary_rows(self):
         """Each design's final time and worst residual energy."""
         return [(label, f"t_f {tf:.6g} s, worst energy {e:.3g} J")
