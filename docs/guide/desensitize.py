@@ -36,6 +36,16 @@ desens = cf.design_rest_to_rest(ex.sys, target, umax=500, friction=ex.friction,
 cplt = cf.residual_energy_plot([regular, desens], "k", np.linspace(0.8, 1.2, 9))
 
 # %% [markdown]
+# {func}`ctrlfric.residual_energy_plot` runs the sweeps and draws them; with sweeps at
+# hand (from {func}`ctrlfric.residual_energy_sweep`, a file, another tool),
+# {func}`ctrlfric.energy_sweep_plot` draws them alone:
+
+# %%
+factors = np.linspace(0.9, 1.1, 5)
+sweeps = [cf.residual_energy_sweep(res, "k", factors) for res in (regular, desens)]
+cplt = cf.energy_sweep_plot(sweeps, "k", labels=["regular", "desensitized"])
+
+# %% [markdown]
 # ## Robust over a range
 #
 # {class}`ctrlfric.RangeRobustness` bounds the residual state of the plant at

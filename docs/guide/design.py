@@ -55,3 +55,18 @@ try:
     cf.design_rest_to_rest(ct.ss(A, [[0], [0], [1], [1]], np.eye(4), 0), [1, 1, 0, 0], umax=1)
 except cf.NonCollocatedError as err:
     print("NonCollocatedError:", str(err)[:90], "...")
+
+# %% [markdown]
+# ## Defaults
+#
+# Every numerical setting has a default in {mod}`ctrlfric.config`, set by context
+# as in python-control; an unknown key is refused rather than silently kept:
+
+# %%
+cf.set_defaults("design", num_samples=200)
+print(cf.config.defaults["design.num_samples"])
+try:
+    cf.set_defaults("design", num_sample=100)
+except cf.CtrlfricError as err:
+    print(str(err).split(";")[0])
+cf.reset_defaults()

@@ -42,11 +42,12 @@ print(f"{res.stuck.sum()} stuck samples, largest deviation from f_c - k(x2 - x1)
 # %% [markdown]
 # ## The stick-slip simulator
 #
-# {func}`ctrlfric.simulate_friction` integrates Eq. (2) as written, with exact
+# {func}`ctrlfric.friction_response` (python-control's name; `cf.simulate_friction` is the
+# same function) integrates Eq. (2) as written, with exact
 # events; the design's verification runs its equivalent input through it:
 
 # %%
-sim = cf.simulate_friction(sys, res.time, res.inputs_equivalent, ex.friction)
+sim = cf.friction_response(sys, res.time, res.inputs_equivalent, ex.friction)
 print(sim.events)
 print("final state error:", sim.final_state - cf.rigid_translation(sys, 0.01))
 cplt = res.plot()
