@@ -331,6 +331,39 @@ def _input_grid(time, inputs):
     return t, u
 
 
+def _simulation(plant, friction, t, u, method):
+    """The modes of the plant with friction, the flow that advances them (``method``) and
+    the sub-step (16 a period of the fastest mode), the simulation's length checked."""
+    vel = plant.velocity_index
+    A0 = plant.A.copy()
+    A0[vel] = 0.0
+    B0 = plant.B.copy()
+    B0[vel] = 0.0
+    modes = _Modes(plant.A, plant.B, A0, B0, vel, plant.input_gain, friction.coulomb,
+                   friction.static)
+    if method == "exact":
+        flow = _shared_flow(modes)
+    elif method == "ivp":
+        flow = _IvpFlow(modes)
+    else:
+        raise CtrlfricError(f"method must be 'exact' or 'ivp', got {method!r}")
+    eig = np.abs(np.linalg.eigvals(plant.A))
+    wmax = eig.max() if eig.size and eig.max() > 0 else 0.0
+    substep = 2 * np.pi / wmax / 16 if wmax > 0 else np.inf
+    substeps = (t[-1] - t[0]) / substep
+    # a grid that resolves the fastest mode (intervals up to half its period) needs at most
+    # 8 a grid interval: only a longer hold of the input counts against the limit
+    limit = max(get("simulate.max_substeps"), 16 * u.size)
+    if substeps > limit:
+        raise CtrlfricError(
+            f"the stick-slip simulation needs {substeps:.3g} sub-steps (16 per period of "
+            f"the fastest mode, {2 * np.pi / wmax:.3g} s, over {t[-1] - t[0]:.3g} s), more "
+            f"than {limit:.3g} (ctrlfric.config 'simulate.max_substeps', or 16 a grid "
+            "interval): hold the input for shorter intervals (a grid that resolves the "
+            "mode), or raise that limit")
+    return modes, flow, substep
+
+
 def friction_response(sys, time, inputs, friction=None, initial_state=0, *, x0=None,
                       method="exact"):
     """Response of the plant with static and Coulomb friction, the paper's equations (2)-(3).
@@ -398,33 +431,7 @@ def friction_response(sys, time, inputs, friction=None, initial_state=0, *, x0=N
     t, u = _input_grid(time, inputs)
     x = state_vector(initial_state, plant.nstates, "initial_state")
     vel = plant.velocity_index
-    A0 = plant.A.copy()
-    A0[vel] = 0.0
-    B0 = plant.B.copy()
-    B0[vel] = 0.0
-    modes = _Modes(plant.A, plant.B, A0, B0, vel, plant.input_gain, friction.coulomb,
-                   friction.static)
-    if method == "exact":
-        flow = _shared_flow(modes)
-    elif method == "ivp":
-        flow = _IvpFlow(modes)
-    else:
-        raise CtrlfricError(f"method must be 'exact' or 'ivp', got {method!r}")
-    eig = np.abs(np.linalg.eigvals(plant.A))
-    wmax = eig.max() if eig.size and eig.max() > 0 else 0.0
-    substep = 2 * np.pi / wmax / 16 if wmax > 0 else np.inf
-    substeps = (t[-1] - t[0]) / substep
-    # a grid that resolves the fastest mode (intervals up to half its period) needs at most
-    # 8 a grid interval: only a longer hold of the input counts against the limit
-    limit = max(get("simulate.max_substeps"), 16 * u.size)
-    if substeps > limit:
-        raise CtrlfricError(
-            f"the stick-slip simulation needs {substeps:.3g} sub-steps (16 per period of "
-            f"the fastest mode, {2 * np.pi / wmax:.3g} s, over {t[-1] - t[0]:.3g} s), more "
-            f"than {limit:.3g} (ctrlfric.config 'simulate.max_substeps', or 16 a grid "
-            "interval): hold the input for shorter intervals (a grid that resolves the "
-            "mode), or raise that limit")
-
+    modes, flow, substep = _simulation(plant, friction, t, u, method)
     if x[vel] != 0:
         mode = SLIDING_POSITIVE if x[vel] > 0 else SLIDING_NEGATIVE
     else:
