@@ -24,8 +24,8 @@ import numpy as np
 import scipy.sparse as sp
 
 from .backends.standard_form import LinearProgram
-from .responses import DERIVATIVE_STEP, condensed_final_response, propagate
-from .rows import final_conditions, input_bounds, sample_rows, slew_rows
+from .responses import condensed_final_response, propagate
+from .rows import final_conditions, input_bounds, reach_derivative, sample_rows, slew_rows
 
 __all__ = ["BandedForm"]
 
@@ -232,18 +232,21 @@ class BandedForm:
         return self.lp.sampled_outcome(tf, N, exact, u, z, x[nz + N], x[nz + N + 1], status,
                                     iterations, backend)
 
-    def value_derivative(self, program, out, tf, N):
-        """``dphi/dt_f`` of the reach LP from its marginals (envelope theorem).
+    def row_change(self, program, x, tf, N):
+        """``step -> `` the change of the rows ``A x - b`` of ``program`` (equalities, then
+        inequalities) when ``t_f`` moves by ``step`` with ``x`` fixed."""
+        def change(step):
+            moved = self.build(tf + step, N, final_rows=program.final_rows)
+            return np.concatenate([
+                (moved.A_eq @ x - moved.b_eq) - (program.A_eq @ x - program.b_eq),
+                (moved.A_ub @ x - moved.b_ub) - (program.A_ub @ x - program.b_ub)])
+        return change
 
-        ``phi = -c x*``; moving ``t_f`` changes the rows ``A x - b`` only, so
-        ``dphi/dt_f = m_eq . dr_eq/dt_f + m_ub . dr_ub/dt_f`` at fixed ``x*``.
-        """
-        step = DERIVATIVE_STEP * tf
-        moved = self.build(tf + step, N, final_rows=program.final_rows)
-        x = out.x
-        d_eq = ((moved.A_eq @ x - moved.b_eq) - (program.A_eq @ x - program.b_eq)) / step
-        d_ub = ((moved.A_ub @ x - moved.b_ub) - (program.A_ub @ x - program.b_ub)) / step
-        return float(out.marginals_eq @ d_eq + out.marginals_ub @ d_ub)
+    def value_derivative(self, program, out, tf, N):
+        """``dphi/dt_f`` of the reach LP from its marginals
+        (:func:`ctrlfric._lp.rows.reach_derivative`)."""
+        duals = np.concatenate([out.marginals_eq, out.marginals_ub])
+        return reach_derivative(duals, self.row_change(program, out.x, tf, N), tf)
 
 
 def _from_triplets(parts, nrows, ncols):

@@ -36,8 +36,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .responses import DERIVATIVE_STEP
+
 __all__ = ["SampleRow", "SlewRows", "FinalConditions", "input_bounds", "sample_rows",
-           "slew_rows", "final_conditions", "FLOOR"]
+           "slew_rows", "final_conditions", "reach_derivative", "FLOOR"]
 
 #: the key of the velocity floor among the sample rows (state bound ``b`` has key ``b``)
 FLOOR = -1
@@ -157,3 +159,26 @@ def final_conditions(lp, used):
     states = lp.fixed_final[used]
     return FinalConditions(used=used, states=states, z0=z0[states],
                            delta=(zf - z0)[states], box=lp.final_box[used])
+
+
+def reach_derivative(duals, row_change, tf):
+    """``dphi/dt_f`` of a reach LP from its row duals (envelope theorem), either form.
+
+    ``phi`` is the LP's optimal value; moving ``t_f`` moves the rows only, so
+    at the solution ``dphi/dt_f = duals . d(row activities)/dt_f`` with the
+    columns held fixed.  ``row_change(step)`` gives the change of every row's
+    activity when ``t_f`` moves by ``step`` (the banded form differences its
+    assembled rows, :meth:`ctrlfric._lp.banded.BandedForm.row_change`; the
+    condensed form writes each row's state from its knot at both times,
+    :meth:`ctrlfric._lp.condensed.CondensedLP.drift`); the step is
+    ``DERIVATIVE_STEP t_f``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> # one row whose activity is t_f^2 with dual 3: dphi/dt_f = 3 * 2 t_f
+    >>> round(reach_derivative(np.array([3.0]), lambda h: np.array([(2.0 + h)**2 - 4.0]), 2.0), 5)
+    12.0
+    """
+    step = DERIVATIVE_STEP * tf
+    return float(duals @ row_change(step)) / step

@@ -31,7 +31,7 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
 from ..outcome import DEFERRED, SolveOutcome
-from ..responses import DERIVATIVE_STEP
+from ..rows import reach_derivative
 from .highs import HIGHS_MIN_TOL
 
 __all__ = ["NAME", "solve", "solve_form"]
@@ -188,8 +188,8 @@ def solve_form(form, tf, N, exact=False, derivative=False, time_limit=None):
     dphi = None
     if derivative and not exact:
         y = np.asarray(h.getSolution().row_dual)
-        step = DERIVATIVE_STEP * tf
-        dphi = float(y @ form.drift(tf, step, N, x, model, row_keys)) / step
+        dphi = reach_derivative(y, lambda step: form.drift(tf, step, N, x, model, row_keys),
+                                tf)
     return "optimal", x[:N], x[ia], x[isg], z, iterations, dphi, checked
 
 
