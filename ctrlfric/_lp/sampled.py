@@ -160,6 +160,8 @@ class RestToRestLP:
     def _start(self, problem):
         """The solver state around ``problem``: caches, cut rows, the condensed form."""
         object.__setattr__(self, "problem", problem)
+        for name in _PROBLEM_NAMES:  # read through the LP as plain attributes (hot paths)
+            object.__setattr__(self, name, getattr(problem, name))
         plant, nx = problem.plant, problem.plant.nstates
         self._continuous = ct.ss(plant.A, plant.B[:, None], np.eye(nx), np.zeros((nx, 1)))
         self._banded = None
@@ -177,14 +179,8 @@ class RestToRestLP:
         #: LPs, and reach LPs with a value within ``band`` of 1); None: never
         self.inline_bound_cuts = None
 
-    def __getattr__(self, name):
-        # the problem's quantities read through the LP (lp.x0, lp.state_scale, ...)
-        if name != "problem" and name in _PROBLEM_NAMES:
-            return getattr(self.problem, name)
-        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
-
     def __setattr__(self, name, value):
-        if name in _PROBLEM_NAMES:
+        if name in _PROBLEM_NAMES or name == "problem":
             raise AttributeError(f"{name!r} belongs to the LP's SampledProblem, which does "
                                  "not change; build another problem instead")
         object.__setattr__(self, name, value)
