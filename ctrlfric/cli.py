@@ -15,9 +15,8 @@ import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ._lp.backends import SOLVERS
 from .baseline import rigid_body_pulse
-from .design import design_rest_to_rest, rigid_translation
+from .design import SOLVERS, design_rest_to_rest, rigid_translation
 from .exceptions import CtrlfricError, InfeasibleError, SolverError
 from .io.progress import progress_bar
 from .model.chain import MassSpringChain

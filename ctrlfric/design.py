@@ -39,7 +39,7 @@ from .result import DesignResult
 from .simulation.verify import verify_input
 from .validation import finite_scalar, keyword_alias, parameter_names, sample_count
 
-__all__ = ["design_rest_to_rest", "design_fixed_time", "rigid_translation"]
+__all__ = ["design_rest_to_rest", "design_fixed_time", "rigid_translation", "SOLVERS"]
 
 
 @dataclass(frozen=True)
