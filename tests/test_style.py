@@ -152,3 +152,10 @@ def test_old_module_paths_still_import_with_a_deprecation_warning():
     with pytest.warns(DeprecationWarning, match="model.intersample and ctrlfric._lp.cuts"):
         sys.modules.pop("ctrlfric.intersample", None)
         from ctrlfric.intersample import IntersampleGrid, find_cuts  # noqa: F401
+
+
+def test_only_the_design_layer_imports_the_private_engine():
+    graph = _package_imports()
+    users = {m for m, (imports, _) in graph.items() if not m.startswith("_lp")
+             and any(dep.startswith("_lp") for dep in imports)}
+    assert users <= {"design", "refine"}, f"modules that import ctrlfric._lp: {sorted(users)}"
