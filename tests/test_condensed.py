@@ -110,7 +110,7 @@ def test_generated_rows_hold_at_every_sample_by_python_control_propagation():
     tf, N = 0.2291, 400
     sol = lp.solve(tf, N, exact=True)
     assert sol.backend == "highs-condensed"
-    assert len(lp._condensed.working[N]) > 0  # rows were generated, not all given
+    assert len(simplex.state_of(lp).working[N]) > 0  # rows were generated, not all given
     ex = cf.paper.two_mass_example()
     sysd = ct.sample_system(ct.ss(ex.sys.A, ex.sys.B, np.eye(4), 0), tf / N, method="zoh")
     u = np.r_[sol.inputs - ex.friction.coulomb, 0.0]  # the Coulomb bias while sliding
@@ -129,8 +129,8 @@ def test_relaxation_misses_every_row_until_rows_are_generated():
     assert not [k for k in keys if k[0] == "sample"]  # no sample row is given
     sol = lp.solve(0.2291, 400, exact=True)
     z = sol.states / lp.state_scale[:, None]
-    assert not cond.violated(z, 400, 1e-10)  # the answer meets every row ...
-    cond.working[400] = set()
+    play = simplex.state_of(lp).working[400]
+    assert not cond.violated(z, 400, 1e-10, play)  # the answer meets every row ...
     relaxed = cond.violated(z, 400, -1e-3)  # ... and rows near the floor are there to add
     assert relaxed
 
@@ -161,7 +161,7 @@ def test_row_limit_hands_the_grid_over(monkeypatch):
     monkeypatch.setattr(simplex, "MAX_ROW_FRACTION", 0.005)  # two rows at N = 400
     lp = _paper_lp(0.01, True, "auto")
     sol = lp.solve(0.2291, 400, exact=True)
-    assert sol.backend == "clarabel" and 400 in lp._condensed.banded
+    assert sol.backend == "clarabel" and 400 in simplex.state_of(lp).banded
     ref = _paper_lp(0.01, True, "clarabel").solve(0.2291, 400, exact=True)
     np.testing.assert_allclose(sol.inputs, ref.inputs, atol=1e-6 * 500)
 
@@ -181,7 +181,7 @@ def test_numerical_failure_hands_the_grid_over_for_good(monkeypatch, failure):
     monkeypatch.setattr(simplex, "_load", lambda *a: loads.append(1) or load(*a))
     lp = _paper_lp(0.01, True, "auto")
     sol = lp.solve(0.2291, 400, exact=True)
-    assert sol.backend == "clarabel" and 400 in lp._condensed.banded and len(loads) == 1
+    assert sol.backend == "clarabel" and 400 in simplex.state_of(lp).banded and len(loads) == 1
     again = lp.solve(0.2292, 400, derivative=True)
     assert again.backend == "clarabel" and len(loads) == 1  # HiGHS not tried again
     ref = _paper_lp(0.01, True, "clarabel").solve(0.2291, 400, exact=True)

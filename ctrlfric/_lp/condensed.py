@@ -152,10 +152,10 @@ class CondensedLP:
     """The block-condensed form of a :class:`~ctrlfric._lp.sampled.RestToRestLP`, with row
     generation.
 
-    One object per LP: it keeps, per sample count ``N``, the sample rows in
-    play and the last simplex basis, so that the LPs of a minimum-time search
-    start warm.  Columns: the ``N`` scaled inputs, the knot states
-    (``n`` per block boundary), ``alpha``, ``sigma``.
+    One object per LP, holding no state of its own (the rows in play and the
+    bases are the dual simplex's, :class:`~ctrlfric._lp.backends.dual_simplex.SimplexState`).
+    Columns: the ``N`` scaled inputs, the knot states (``n`` per block
+    boundary), ``alpha``, ``sigma``.
 
     Parameters
     ----------
@@ -166,17 +166,8 @@ class CondensedLP:
     def __init__(self, lp):
         self.lp = lp
         self.n = lp.plant.nstates
-        #: per N: the sample rows in play, as (kind, k) with kind -1 the velocity floor
-        #: and b >= 0 state bound b
-        self.working = {}
-        #: per N: (column status, row status by row key, basic count) of the last basis
-        self.bases = {}
-        #: grids handed to the banded LP
-        self.banded = set()
         #: the kinds of sample rows (:func:`ctrlfric._lp.rows.sample_rows`)
         self.catalogue = sample_rows(lp)
-        #: rounds of state-bound cuts added within the dual simplex's solves
-        self.inline_rounds = 0
 
     # ------------------------------------------------------------------
     def layout(self, N):
@@ -348,10 +339,9 @@ class CondensedLP:
             return None
         return bound_cuts(lp, z * lp.state_scale[:, None], x[:N] * lp.input_scale, N, tf / N)
 
-    def violated(self, z, N, tol):
-        """Sample rows ``(kind, k)`` not in play that the scaled states ``z`` violate
+    def violated(self, z, N, tol, play=()):
+        """Sample rows ``(kind, k)`` not in ``play`` that the scaled states ``z`` violate
         by more than ``tol``."""
-        play = self.working.setdefault(N, set())
         found = []
         for row in self.catalogue:
             values = row.coef @ z[:, 1:N]

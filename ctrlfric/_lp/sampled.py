@@ -168,6 +168,7 @@ class RestToRestLP:
         #: Clarabel solvers kept between LPs of one sparsity pattern (the banded backends')
         self.solver_cache = SolverCache()
         self._condensed = None
+        self._states = {}
         self._steps = {}
         self._cut_terms = {}
         self.intersample = IntersampleGrid(plant.A, plant.B, plant.velocity_index)
@@ -185,10 +186,17 @@ class RestToRestLP:
                                  "not change; build another problem instead")
         object.__setattr__(self, name, value)
 
+    def solver_state(self, name, make):
+        """The state backend ``name`` keeps between this LP's solves (``make()`` on first
+        use): warm bases, rows in play."""
+        if name not in self._states:
+            self._states[name] = make()
+        return self._states[name]
+
     @property
     def inline_cut_rounds(self):
-        """Rounds of state-bound cuts the condensed LP added within its solves."""
-        return 0 if self._condensed is None else self._condensed.inline_rounds
+        """Rounds of state-bound cuts the backends added within their solves."""
+        return sum(getattr(state, "inline_rounds", 0) for state in self._states.values())
 
     @classmethod
     def for_manoeuvre(cls, manoeuvre, augmentation=None, **settings):

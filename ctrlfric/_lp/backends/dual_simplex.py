@@ -25,6 +25,8 @@ LP's discrete model, meet the rows to rounding (the simplex's own tolerance,
 1e-10 on the scaled rows, is the smallest HiGHS accepts).
 """
 
+from dataclasses import dataclass, field
+
 import highspy
 import numpy as np
 import scipy.sparse as sp
@@ -34,9 +36,37 @@ from ..outcome import DEFERRED, SolveOutcome
 from ..rows import reach_derivative
 from .highs import HIGHS_MIN_TOL
 
-__all__ = ["NAME", "solve", "solve_form"]
+__all__ = ["NAME", "SimplexState", "solve", "solve_form", "state_of"]
 
 NAME = "highs-condensed"
+
+
+@dataclass
+class SimplexState:
+    """What the dual simplex keeps between the LPs of one design, per sample count ``N``.
+
+    Attributes
+    ----------
+    working : dict of set
+        The sample rows in play, as ``(kind, k)`` (kind -1 the velocity floor, ``b >= 0``
+        state bound ``b``; :func:`ctrlfric._lp.rows.sample_rows`).
+    bases : dict
+        ``(column status, row status by row key, basic count)`` of the last basis.
+    banded : set of int
+        Grids handed to the banded form for good.
+    inline_rounds : int
+        Rounds of state-bound cuts added within the solves.
+    """
+
+    working: dict = field(default_factory=dict)
+    bases: dict = field(default_factory=dict)
+    banded: set = field(default_factory=set)
+    inline_rounds: int = 0
+
+
+def state_of(lp):
+    """The dual simplex's :class:`SimplexState` of ``lp`` (made on first use)."""
+    return lp.solver_state(NAME, SimplexState)
 
 #: rows in play above which a grid is handed to the banded interior-point LP, as a
 #: fraction of the sample rows there are (N - 1 of every kind: the velocity floor, each
@@ -51,7 +81,7 @@ MAX_GENERATION_ROUNDS = 16
 ITERATION_LIMIT = 4
 
 
-def _seed(form, N):
+def _seed(state, N):
     """Rows in play on a new grid ``N``: the images of the next coarser grid's
     rows that are active in its last basis.
 
@@ -63,14 +93,14 @@ def _seed(form, N):
     large.  A coarser grid handed to the banded LP hands this one over too
     (returns None).
     """
-    coarser = [n for n in set(form.working) | form.banded if n < N]
+    coarser = [n for n in set(state.working) | state.banded if n < N]
     if not coarser:
         return set()
     Nc = max(coarser)
-    if Nc in form.banded:
+    if Nc in state.banded:
         return None
-    rows, ratio = form.working[Nc], N / Nc
-    basis = form.bases.get(Nc)
+    rows, ratio = state.working[Nc], N / Nc
+    basis = state.bases.get(Nc)
     if basis is not None:  # the rows active in its last basis (inactive ones only bloat)
         basic = highspy.HighsBasisStatus.kBasic
         rows = {key for key in rows if basis[1].get(("sample",) + key, basic) != basic}
@@ -82,7 +112,7 @@ def _seed(form, N):
     return seed
 
 
-def solve_form(form, tf, N, exact=False, derivative=False, time_limit=None):
+def solve_form(form, state, tf, N, exact=False, derivative=False, time_limit=None):
     """Solve the condensed LP at ``tf`` with row generation.
 
     Returns
@@ -97,25 +127,25 @@ def solve_form(form, tf, N, exact=False, derivative=False, time_limit=None):
         failed, its vertex left the bounds, or too many rows are in play
         (the grid is then handed over for good).
     """
-    if N in form.banded:
+    if N in state.banded:
         return None
     limit = MAX_ROW_FRACTION * (N - 1) * len(form.sample_kinds())
-    if N not in form.working:
-        seed = _seed(form, N)
+    if N not in state.working:
+        seed = _seed(state, N)
         if seed is None or len(seed) > limit:
-            form.banded.add(N)
+            state.banded.add(N)
             return None
-        form.working[N] = seed
+        state.working[N] = seed
     lp = form.lp
     tol = max(lp.exact_tol if exact else lp.tol, HIGHS_MIN_TOL)
-    play = form.working[N]
+    play = state.working[N]
     keys = sorted(play)
     (A, const, lower, upper), row_keys, used, model = form.rows(tf, N, keys)
     _, _, ia, isg, ncol = form.layout(N)
     c, lb, ub = form.columns(N, exact)
     h = _load(A, const, lower, upper, c, lb, ub, tol, time_limit)
     # a run from scratch is one that neither starts from a basis nor has rows added
-    cold = not _warm_start(form, h, N, row_keys, lb, ub)
+    cold = not _warm_start(form, state, h, N, row_keys, lb, ub)
     iterations = 0
     for _ in range(MAX_GENERATION_ROUNDS):
         h.run()
@@ -140,18 +170,18 @@ def solve_form(form, tf, N, exact=False, derivative=False, time_limit=None):
             # bases are ill-conditioned (a state bound of relative degree 3 held at
             # every sample of N = 1600, whose sampled inverse grows by 3.7 a sample:
             # 0.5 s a failed solve, an exact one ran 49,000 pivots): banded for good
-            form.banded.add(N)
+            state.banded.add(N)
             return None
         cold = False  # rows are added below: a failure after them is retried
         x = np.asarray(h.getSolution().col_value)
         z = model.states(x[:N])
-        new = form.violated(z, N, tol)
+        new = form.violated(z, N, tol, play)
         cuts = form.bound_cuts_of(x, z, tf, N, tol, exact)
         checked, cuts = cuts is not None, cuts or []
         if not (new or cuts):
             break
         if len(play) + len(new) > limit:
-            form.banded.add(N)
+            state.banded.add(N)
             return None
         added = []
         if new:
@@ -159,7 +189,7 @@ def solve_form(form, tf, N, exact=False, derivative=False, time_limit=None):
             added.append((form.sample_rows(new, model, N), [("sample",) + k for k in new]))
         if cuts:  # cuts only remove inputs: the LP's earlier answers stay bounds
             lp.add_cuts(N, tf / N, bounds=cuts)
-            form.inline_rounds += 1
+            state.inline_rounds += 1
             *terms, names = lp.bound_cut_terms(tf, N, cuts)
             added.append((form.cut_rows(model, N, *terms), [("cut",) + k for k in names]))
         for (r, cc, v, cn, lo, hi), new_keys in added:
@@ -172,17 +202,17 @@ def solve_form(form, tf, N, exact=False, derivative=False, time_limit=None):
             A = sp.vstack([A, block], format="csr")
             const, lower, upper = np.r_[const, cn], np.r_[lower, lo], np.r_[upper, hi]
     else:
-        form.banded.add(N)
+        state.banded.add(N)
         return None
     basis = h.getBasis()
-    _keep_basis(form, basis, N, row_keys)
+    _keep_basis(state, basis, N, row_keys)
     # the rows met to rounding: the continuity rows, held to the simplex's tolerance,
     # would otherwise let the knots drift from the propagated inputs (1e-7 seen).  A
     # basis whose vertex leaves the bounds was accepted by HiGHS only within its
     # tolerance (an ill-conditioned chain, 6e-4 seen): the banded LP answers instead
     x = _refine(basis, A, const, lower, upper, x, lb, ub, tol)
     if x is None:  # so will the bases at the next t_f be: banded for good
-        form.banded.add(N)
+        state.banded.add(N)
         return None
     z = model.states(x[:N])
     dphi = None
@@ -193,16 +223,16 @@ def solve_form(form, tf, N, exact=False, derivative=False, time_limit=None):
     return "optimal", x[:N], x[ia], x[isg], z, iterations, dphi, checked
 
 
-def _keep_basis(form, basis, N, row_keys):
+def _keep_basis(state, basis, N, row_keys):
     cols, rows = list(basis.col_status), list(basis.row_status)
     kBasic = highspy.HighsBasisStatus.kBasic
     basic = cols.count(kBasic) + rows.count(kBasic)
-    form.bases[N] = (cols, dict(zip(row_keys, rows, strict=True)), basic)
+    state.bases[N] = (cols, dict(zip(row_keys, rows, strict=True)), basic)
 
-def _warm_start(form, h, N, row_keys, lb, ub):
+def _warm_start(form, state, h, N, row_keys, lb, ub):
     """Start from the last basis on grid ``N`` (rows new since then basic); True
     where it did."""
-    prior = form.bases.get(N)
+    prior = state.bases.get(N)
     if prior is None:
         return False
     status = highspy.HighsBasisStatus
@@ -357,8 +387,8 @@ def solve(lp, tf, N, *, exact=False, derivative=False, time_limit=None):
     SolveOutcome
         Deferred where the banded form is to answer (see the module notes).
     """
-    out = solve_form(lp.condensed_form, tf, N, exact=exact, derivative=derivative,
-                     time_limit=time_limit)
+    out = solve_form(lp.condensed_form, state_of(lp), tf, N, exact=exact,
+                     derivative=derivative, time_limit=time_limit)
     if out is None:
         return SolveOutcome(DEFERRED, float(tf), backend=NAME,
                             message="the condensed LP hands this grid to the banded one")
