@@ -40,6 +40,7 @@ _BUILTIN = {
     "design.max_lp_solves": 200,
     "design.max_seconds": 60.0,  # no LP is started after this wall time (SolverError)
     "design.max_lp_bytes": 4 * 2**30,  # refuse LPs whose estimated solver memory is larger
+    "design.blas_threads": 1,  # BLAS threads during a design (None: leave them as they are)
     # equivalent control (Eq. 15)
     "equivalent.stuck_tolerance": 1e-4,  # stuck if v <= eps + tol * d / t_f
     "equivalent.hold_margin": 1e-3,  # switch off only if |spring| <= (1 - margin) f_s

@@ -22,6 +22,7 @@ from ._lp.policy import SolvePolicy
 from ._lp.rounds import CutSearch
 from ._lp.sampled import RestToRestLP
 from ._lp.search import MinimumTimeSearch
+from .blas import with_design_threads
 from .config import get
 from .exceptions import (
     CtrlfricError,
@@ -119,6 +120,7 @@ def _sampling_check(plant, tf, N):
         warnings.warn(hint, SamplingWarning, stacklevel=4)
 
 
+@with_design_threads
 def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=None,
                         friction=None, positive=False, num_samples=None, xf=None, x0=None,
                         solver=None, tf_rtol=None, velocity_epsilon=None,
@@ -302,6 +304,7 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
                    cut_search.rounds, user + callables, "time")
 
 
+@with_design_threads
 def design_fixed_time(sys, final_state=None, tf=None, initial_state=0, *, umax, umin=None,
                       friction=None, positive=False, objective="fuel", constraints=None,
                       num_samples=None, xf=None, x0=None, solver=None, velocity_epsilon=None,

@@ -96,7 +96,7 @@ def test_no_import_cycles_and_no_function_level_package_imports():
 #: the layers of the package, lowest first: a module imports from its own layer or lower
 #: ones only (the face, ``__init__``, stands above them all)
 LAYERS = [
-    {"exceptions", "config", "validation", "io"},
+    {"exceptions", "config", "validation", "blas", "io"},
     {"model"},
     {"simulation", "_lp"},
     {"plots", "pulses", "quantize", "refine", "result", "baseline", "design"},

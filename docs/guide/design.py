@@ -60,7 +60,9 @@ except cf.NonCollocatedError as err:
 # ## Defaults
 #
 # Every numerical setting has a default in {mod}`ctrlfric.config`, set by context
-# as in python-control; an unknown key is refused rather than silently kept:
+# as in python-control; an unknown key is refused rather than silently kept.  One of
+# them, `design.blas_threads` (1), runs each design on one BLAS thread: its matrices
+# are small, and a threaded BLAS only fights other busy processes for the cores.
 
 # %%
 cf.set_defaults("design", num_samples=200)
