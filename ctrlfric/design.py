@@ -10,7 +10,6 @@ search with intersample cuts (:mod:`ctrlfric._lp.search`,
 """
 
 import time as _time
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -30,6 +29,7 @@ from .exceptions import (
     SamplingWarning,
     SolverError,
     VerificationError,
+    warn_caller,
 )
 from .model.augmentation import augmentation_for
 from .model.constraints import SlewRate, StateBound, split_constraints
@@ -117,7 +117,7 @@ def _sampling_check(plant, tf, N):
     """Warn when the sample interval exceeds half the fastest mode's period."""
     hint = _sampling_hint(plant, tf, N)
     if hint:
-        warnings.warn(hint, SamplingWarning, stacklevel=4)
+        warn_caller(hint, SamplingWarning)
 
 
 @with_design_threads

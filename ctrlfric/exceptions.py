@@ -5,7 +5,12 @@ which itself subclasses :class:`ValueError`, so ``except ValueError`` keeps
 working for code written against python-control.
 """
 
+import os
+import sys
+import warnings
+
 __all__ = [
+    "warn_caller",
     "CtrlfricError",
     "ModelError",
     "NonCollocatedError",
@@ -84,3 +89,28 @@ class SamplingWarning(UserWarning):
     >>> any(issubclass(w.category, cf.SamplingWarning) for w in caught)
     True
     """
+
+
+#: the package's folder: frames in it are ctrlfric's, not the user's
+_PACKAGE_DIR = os.path.dirname(os.path.abspath(__file__)) + os.sep
+
+
+def warn_caller(message, category):
+    """Warn at the user's call: the first frame outside ctrlfric (however deep inside the
+    package the warning arises), so that warning filters and their once-per-location
+    rule see the user's line.
+
+    Examples
+    --------
+    >>> import warnings
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     warn_caller("careful", UserWarning)
+    >>> caught[0].filename.startswith(_PACKAGE_DIR)
+    False
+    """
+    frame, level = sys._getframe(1), 2
+    while frame is not None and os.path.abspath(frame.f_code.co_filename).startswith(
+            _PACKAGE_DIR):
+        frame, level = frame.f_back, level + 1
+    warnings.warn(message, category, stacklevel=level)

@@ -1,11 +1,10 @@
 """The result of a design: manoeuvre, search, input, verification."""
 
-import warnings
 
 import control as ct
 import numpy as np
 
-from .exceptions import VerificationWarning
+from .exceptions import VerificationWarning, warn_caller
 from .io.export import with_units
 from .io.protocol import Result
 from .model.robust import MultiModel
@@ -177,7 +176,7 @@ class DesignResult(Result):
         else:
             self.message = ("design failed its independent verification: "
                             + "; ".join(verification.failures))
-            warnings.warn(self.message, VerificationWarning, stacklevel=3)
+            warn_caller(self.message, VerificationWarning)
 
     # ---- the manoeuvre's and the verification's figures -----------------
     sys = property(lambda self: self.manoeuvre.sys, doc="The plant (control.StateSpace).")

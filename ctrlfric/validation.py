@@ -1,11 +1,10 @@
 """Small argument checks shared by the public functions."""
 
 import numbers
-import warnings
 
 import numpy as np
 
-from .exceptions import CtrlfricError
+from .exceptions import CtrlfricError, warn_caller
 
 __all__ = []
 
@@ -107,8 +106,8 @@ def renamed_keyword(value, old_value, name, old_name, function):
         return value
     if value is not None:
         raise TypeError(f"{function}: give {name} (or its old name {old_name}), not both")
-    warnings.warn(f"{function}: {old_name!r} is now called {name!r}; the old name goes in "
-                  "the next release", DeprecationWarning, stacklevel=3)
+    warn_caller(f"{function}: {old_name!r} is now called {name!r}; the old name goes in "
+                "the next release", DeprecationWarning)
     return old_value
 
 

@@ -1,10 +1,9 @@
 """Equivalent control during stiction (paper Section 3, Eq. 15)."""
 
-import warnings
 
 import numpy as np
 
-from ..exceptions import CtrlfricError
+from ..exceptions import CtrlfricError, warn_caller
 from .friction import Friction
 
 __all__ = ["equivalent_control", "stuck_intervals"]
@@ -58,9 +57,9 @@ def _friction_forces(friction, coulomb, static):
     static = friction if static is None else static
     if static is None or coulomb is None:
         raise TypeError("equivalent_control() needs friction=cf.Friction(static, coulomb)")
-    warnings.warn("equivalent_control: give friction=cf.Friction(static, coulomb) instead of "
-                  "the static and coulomb numbers; they go in the next release",
-                  DeprecationWarning, stacklevel=3)
+    warn_caller("equivalent_control: give friction=cf.Friction(static, coulomb) instead of "
+                "the static and coulomb numbers; they go in the next release",
+                DeprecationWarning)
     return float(static), float(coulomb)
 
 
