@@ -21,6 +21,7 @@ import threading
 from threadpoolctl import ThreadpoolController
 
 from .config import get
+from .exceptions import CtrlfricError
 
 __all__ = ["design_threads", "with_design_threads"]
 
@@ -57,9 +58,12 @@ def design_threads():
     if threads is None:
         yield
         return
+    if isinstance(threads, bool) or not isinstance(threads, int) or threads < 1:
+        raise CtrlfricError(f"config 'design.blas_threads' must be a positive integer or "
+                            f"None (leave the BLAS alone), got {threads!r}")
     with _lock:
         if _depth == 0:
-            _limiter = _blas_controller().limit(limits=int(threads), user_api="blas")
+            _limiter = _blas_controller().limit(limits=threads, user_api="blas")
         _depth += 1
     try:
         yield

@@ -2,6 +2,7 @@
 
 import threading
 
+import pytest
 from threadpoolctl import threadpool_info, threadpool_limits
 
 import ctrlfric as cf
@@ -51,3 +52,11 @@ def test_designs_in_several_threads_share_the_limit_and_the_last_restores_it():
         for t in threads:
             t.join()
         assert results == [True] * 3 and _blas_threads() == before
+
+
+def test_a_bad_thread_count_is_refused_with_the_package_error():
+    for bad in ("two", 0, 1.5, True):
+        with cf.config.use(**{"design.blas_threads": bad}):
+            with pytest.raises(cf.CtrlfricError, match="design.blas_threads"):
+                cf.design_rest_to_rest(SYS, [1, 1, 0, 0], umax=1, num_samples=60)
+    assert cf.design_rest_to_rest(SYS, [1, 1, 0, 0], umax=1, num_samples=60).success
