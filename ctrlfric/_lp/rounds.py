@@ -130,10 +130,7 @@ class CutSearch:
         the lower end stays infeasible), else a new search from the last lower bound."""
         out = self.policy.exact(search.tf, self.N)
         if not out.solved:
-            used = self.budget.used
-            again = self._again.minimum(self.N, search.tf, coarse=False, lower=search.lower)
-            again.lp_solves = self.budget.used - used + 1
-            return again
+            return self._again.minimum(self.N, search.tf, coarse=False, lower=search.lower)
         return MinimumTimeSearch(tf=search.tf, lower=search.lower, solution=out.solution,
                                  lp_solves=1, history=search.history + [(self.N, search.tf, 1.0)])
 

@@ -486,17 +486,6 @@ class RestToRestLP:
         return (f"the sampled LP cannot {what} at t_f = {tf:.6g} s with N = {N} "
                 f"({message})")
 
-    def solution(self, x, tf, N, exact, status="", iterations=0):
-        """The :class:`SampledSolution` of the banded LP's variables ``x`` at ``tf``.
-
-        Raises
-        ------
-        InfeasibleError
-            Exact form with a slack ``sigma`` above ``EXACT_TOLERANCE`` (the
-            target is missed); the error carries ``slack``.
-        """
-        return self.banded_form.outcome(x, tf, N, exact, status, iterations).result()
-
     def sampled_outcome(self, tf, N, exact, u, z, alpha, sigma, status, iterations,
                         backend=""):
         """The outcome of scaled inputs ``u`` and states ``z`` (either LP form): solved, or,
