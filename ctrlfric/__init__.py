@@ -40,6 +40,7 @@ from .plots import (
     motion_plot,
     pulse_comparison_plot,
     pulse_sequence_plot,
+    refined_motion_plot,
     refined_plot,
     switching_map_plot,
     tradeoff_plot,
@@ -47,6 +48,7 @@ from .plots import (
 from .pulses import PulseSequence
 from .quantize import QuantizedInput
 from .refine import RefinedDesign, refine
+from .refine_motion import RefinedMotion
 from .result import DesignResult
 from .simulation.energy import residual_energy
 from .simulation.simulate import FrictionResponseData, friction_response, simulate_friction
@@ -74,7 +76,7 @@ __all__ = [
     "pulse_comparison_plot", "tradeoff_plot", "energy_sweep_plot",
     "design_sweep", "sweep_grid",
     "design_motion", "MotionDesign", "MotionSchedule", "GeneralManoeuvre", "general_plant",
-    "motion_plot",
+    "motion_plot", "RefinedMotion", "refined_motion_plot",
     "robust_tradeoff", "RobustTradeoff",
     "CtrlfricError", "ModelError", "NonCollocatedError", "InfeasibleError", "SolverError",
     "VerificationError", "VerificationWarning", "SamplingWarning",

@@ -46,6 +46,7 @@ _BUILTIN = {
     "equivalent.hold_margin": 1e-3,  # switch off only if |spring| <= (1 - margin) f_s
     # exact switch times
     "refine.max_seconds": 5.0,  # time budget of cf.refine
+    "refine.motion_max_seconds": 60.0,  # the same for a MotionDesign (shooting on simulations)
     # stick-slip simulation
     "simulate.max_substeps": 200_000,  # refuse longer simulations (cost: benchmarks/results)
     # verification

@@ -12,7 +12,8 @@ The search (:mod:`ctrlfric._lp.schedule_search`):
 2. with friction, candidate schedules: forward after the shortest stuck start
    that lets the force on the body build up; with ``motion='any'`` also the
    schedule of the sampled MILP's global minimum on ``milp_samples``
-   intervals (where it finishes within ``milp_seconds`` a solve) and the
+   intervals (where it finishes within ``milp_seconds`` a solve), the
+   forward design reversed where its body rests in mid-move, and the
    velocity signs of the frictionless design;
 3. each candidate's minimum time by its LP, the best polished by moving its
    mode changes while ``t_f`` falls;
@@ -29,6 +30,7 @@ from ._lp.schedule_search import (
     MAX_SCALES,
     improve_schedule,
     milp_schedule,
+    reversed_schedule,
     schedule_minimum_time,
     settled_schedule,
 )
@@ -266,6 +268,10 @@ def _search(man, lp, N, budget, tf_rtol, motion, use_milp, Nm, milp_limit):
             milp_info = {"samples": Nm, "tf": mtf, "tf_lower": mlo, "solves": mi.solves,
                          "seconds": mi.seconds}
             candidates.append(("milp", coarse.resampled(N), mtf))
+    if motion == "any" and best is not None:
+        rests = reversed_schedule(lp, N, best)
+        if rests is not None:
+            candidates.append(("reversed rests", rests, best.tf))
     if motion == "any":
         free = _frictionless_schedule(man, lp, N, budget, tf_rtol)
         if free is not None:

@@ -5,6 +5,7 @@ import numpy as np
 from .io.export import with_units
 from .io.protocol import Result
 from .plots import motion_plot
+from .refine_motion import refine_motion
 
 __all__ = ["MotionDesign", "MOTION_UNITS"]
 
@@ -100,6 +101,11 @@ class MotionDesign(Result):
         """Sample times at which a control changes by more than ``1e-6`` of its span."""
         du = np.abs(np.diff(self.inputs, axis=1)) / self.manoeuvre.span[:, None]
         return self.time[1:-1][np.any(du > 1e-6, axis=0)]
+
+    def refine(self, **kwargs):
+        """Exact switch, reversal and stuck times
+        (:func:`ctrlfric.refine_motion.refine_motion`, as :func:`ctrlfric.refine`)."""
+        return refine_motion(self, **kwargs)
 
     @property
     def response(self):

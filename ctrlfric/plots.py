@@ -23,6 +23,7 @@ from control import ControlPlot
 from .exceptions import CtrlfricError
 
 __all__ = ["design_plot", "motion_plot", "pulse_sequence_plot", "refined_plot",
+           "refined_motion_plot",
            "switching_map_plot", "pulse_comparison_plot", "tradeoff_plot", "energy_sweep_plot"]
 
 
@@ -384,6 +385,65 @@ def energy_sweep_plot(sweeps, parameter="k", labels=None, ax=None):
     a.set_ylabel("residual energy (J)")
     legend = a.legend(fontsize="small")
     return _result(fig, axes, np.array([[legend]]))
+
+
+def refined_motion_plot(refined, *, title=None, ax=None, figsize=(8.5, 6)):
+    """A refined general design: its controls over the sampled ones, and the body's
+    velocity in the stick-slip simulation of the refined input.
+
+    Parameters
+    ----------
+    refined : RefinedMotion
+    title : str, optional
+    ax : array of 2 matplotlib Axes, optional
+    figsize : tuple
+
+    Returns
+    -------
+    control.ControlPlot
+
+    Examples
+    --------
+    >>> import ctrlfric as cf
+    >>> res = cf.design_motion(cf.mass_spring_chain([1.0], []), [1.0, 0.0], umax=1,
+    ...                        num_samples=21)
+    >>> cf.refined_motion_plot(cf.refine(res)).axes.shape
+    (2, 1)
+    """
+    fig, axes, new = _axes(ax, (2, 1), figsize)
+    top, bottom = axes[0, 0], axes[1, 0]
+    design = refined.design
+    for j, label in enumerate(design.control_labels):
+        top.step(design.time, _held(design.inputs[j]), where="post", color=f"C{j}", lw=0.8,
+                 alpha=0.6, label=f"{label} (N = {design.num_samples})")
+        top.step(refined.breakpoints, _held(refined.segment_inputs[j]), where="post",
+                 color=f"C{j}", lw=1.8, label=f"{label} (exact switches)")
+    top.set_ylabel("controls")
+    plant = design.manoeuvre.plant
+    resp = refined.response
+    if plant.frictional and resp is not None:
+        bottom.plot(design.time, plant.velocity(design.states), color="0.6", lw=2.5,
+                    label=f"{plant.velocity_name} (sampled design)")
+        bottom.plot(resp.time, plant.velocity(resp.states), "k", lw=1,
+                    label="stick-slip simulation")
+        for start, end in refined.stuck_intervals:
+            bottom.axvspan(start, end, color="0.85", zorder=0)
+        for tr in refined.reversal_times:
+            bottom.axvline(tr, color="C3", lw=0.8, ls=":")
+        bottom.set_ylabel(f"velocity {plant.velocity_name}")
+    elif resp is not None:
+        for label, y in zip(resp.output_labels, np.atleast_2d(resp.outputs), strict=True):
+            bottom.plot(resp.time, y, label=label)
+        bottom.set_ylabel("outputs")
+    bottom.set_xlabel("time (s)")
+    for a in (top, bottom):
+        a.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
+        a.grid(True, alpha=0.3)
+    if new:
+        fig.suptitle(title or f"exact switches: t_f = {refined.tf:.7g} s "
+                     f"(sampled {design.tf:.7g} s)")
+        fig.tight_layout()
+    return _result(fig, axes)
 
 
 def motion_plot(result, *, nonlinear=True, title=None, ax=None, figsize=(8.5, 6)):

@@ -54,9 +54,12 @@ from .config import get
 from .exceptions import CtrlfricError
 from .io.export import with_units
 from .io.protocol import Result
+from .levels import level_pieces
+from .motion_result import MotionDesign
 from .plots import refined_plot
 from .pulses import BANG, COMPENSATION, OFF, PulseSequence
 from .quantize import QuantizedInput
+from .refine_motion import refine_motion
 from .simulation.simulate import simulate_friction
 from .simulation.verify import verify_sequence
 
@@ -205,55 +208,16 @@ class RefinedDesign(Result):
 # ---- structure ---------------------------------------------------------------
 
 def _sliding_structure(result):
-    """Levels and durations of a design that never sticks, from its samples.
-
-    A sample within ``1e-3 max|u|`` of a level (the bounds, and 0 when the
-    design has off segments of several samples) belongs to it.  A run of at
-    most two samples between levels is resolved by its impulse: between two
-    different levels it is the switch between them, between equal levels a
-    short pulse at the bound in its direction.  Longer runs (which a design
-    that never sticks should not have) go sample by sample to the nearest
-    level.  So samples at a switch and interior-point round-off create no
-    segments, and the structure is the same for any ``N`` that resolves the
-    input.
-    """
+    """Levels and durations of a design that never sticks, from its samples
+    (:func:`ctrlfric.levels.level_pieces` on the bounds, and 0 when the design has off segments of
+    several samples)."""
     u = np.asarray(result.inputs_equivalent, float)
     dt = result.tf / result.num_samples
-    span = result.manoeuvre.input_span
     levels = [result.umin, result.umax]
     long_off = [seg.end - seg.start for seg in result.pulses.segments() if seg.kind == OFF]
     if 0.0 not in levels and any(w >= 2.5 * dt for w in long_off):
         levels.append(0.0)
-    levels = np.array(sorted(set(levels)))
-    gap = np.abs(u[:, None] - levels[None, :])
-    label = np.where(gap.min(axis=1) <= 1e-3 * span, levels[np.argmin(gap, axis=1)], np.nan)
-    pieces = []  # (level, duration)
-    k = 0
-    while k < u.size:
-        if not np.isnan(label[k]):
-            pieces.append((float(label[k]), dt))
-            k += 1
-            continue
-        end = k
-        while end < u.size and np.isnan(label[end]):
-            end += 1
-        a = label[k - 1] if k > 0 else np.nan
-        b = label[end] if end < u.size else np.nan
-        width = (end - k) * dt
-        impulse = float(np.sum(u[k:end]) * dt)
-        if end - k <= 2 and not np.isnan(a) and not np.isnan(b) and a != b:
-            f = float(np.clip((impulse - b * width) / ((a - b) * width), 0.0, 1.0))
-            pieces += [(float(a), f * width), (float(b), (1 - f) * width)]
-        elif end - k <= 2 and not np.isnan(a) and a == b:
-            top = levels[-1] if impulse > a * width else levels[0]
-            f = float(np.clip((impulse - a * width) / ((top - a) * width), 0.0, 1.0))
-            pieces += [(float(a), 0.5 * (1 - f) * width), (float(top), f * width),
-                       (float(a), 0.5 * (1 - f) * width)]
-        else:
-            for j in range(k, end):
-                pieces.append((float(levels[np.argmin(gap[j])]), dt))
-        k = end
-    levels_, widths = (np.array(col, float) for col in zip(*pieces, strict=True))
+    levels_, widths = level_pieces(u, dt, levels, result.manoeuvre.input_span)
     return _prune(levels_, widths, 0.0)
 
 
@@ -648,10 +612,11 @@ def refine(result, method="auto", *, max_seconds=None, max_iter=50, tol=1e-12,
     >>> [round(float(t), 5) for t in ref.switch_times], round(ref.tf, 5)
     ([1.00268, 2.10893, 3.21519], 4.21787)
     """
-    if hasattr(result, "schedule") and hasattr(result, "proof"):
-        raise CtrlfricError("refine does not take a MotionDesign yet (a plant outside the "
-                            "paper's class, or motion='any'): its exact switch and reversal "
-                            "times are future work; the design's sampled input is verified")
+    if isinstance(result, MotionDesign):
+        if method not in ("auto", "shooting"):
+            raise CtrlfricError(f"a MotionDesign is refined on its stick-slip model "
+                                f"(method='auto' or 'shooting'), got method={method!r}")
+        return refine_motion(result, max_seconds=max_seconds, max_iter=max_iter)
     if not all(hasattr(result, name) for name in ("manoeuvre", "augmentation", "pulses")):
         raise CtrlfricError(f"refine needs a DesignResult from cf.design_rest_to_rest, got "
                             f"{type(result).__name__}")

@@ -412,12 +412,6 @@ def test_a_frictional_body_needs_a_position():
         general_plant(sys, cf.Friction(1, 1, velocity="v1", input="Ff"))
 
 
-def test_refine_says_it_does_not_take_a_motion_design_yet():
-    res = cf.design_motion(cf.mass_spring_chain([1.0], []), [1.0, 0.0], umax=1, num_samples=20)
-    with pytest.raises(cf.CtrlfricError, match="does not take a MotionDesign"):
-        cf.refine(res)
-
-
 def test_an_uncontrollable_plant_is_refused_with_its_modes():
     sys = ct.ss(np.diag([-1.0, -2.0]), [[1.0], [0.0]], np.eye(2), 0)
     with pytest.raises(cf.ModelError, match=r"not controllable.*-2"):

@@ -99,8 +99,8 @@ LAYERS = [
     {"exceptions", "config", "validation", "blas", "io"},
     {"model"},
     {"simulation", "_lp"},
-    {"plots", "pulses", "quantize", "refine", "result", "baseline", "design", "motion_design",
-     "motion_result"},
+    {"plots", "pulses", "quantize", "levels", "refine", "refine_motion", "result", "baseline",
+     "design", "motion_design", "motion_result"},
     {"studies"},
     {"cli", "__main__", "_moved"},
 ]
@@ -159,5 +159,5 @@ def test_only_the_design_layer_imports_the_private_engine():
     graph = _package_imports()
     users = {m for m, (imports, _) in graph.items() if not m.startswith("_lp")
              and any(dep.startswith("_lp") for dep in imports)}
-    assert users <= {"design", "motion_design", "refine"}, \
+    assert users <= {"design", "motion_design", "refine", "refine_motion"}, \
         f"modules that import ctrlfric._lp: {sorted(users)}"

@@ -17,6 +17,8 @@
 * :func:`settled_schedule` is the schedule a solution asks for: stuck where
   its body creeps along the velocity floor (the paper's stuck samples, which
   the stick-slip model holds);
+* :func:`reversed_schedule` reverses the body where such a solution rests in
+  mid-move (where its sign rows hold it back);
 * :func:`improve_schedule` moves each change of mode by whole intervals while
   ``t_f`` falls (a local search; each move is tried with one LP at the
   current ``t_f`` less ``MOVE_GAIN``).
@@ -32,7 +34,7 @@ from .schedule import FEASIBLE_SIGMA
 from .sign_milp import SignMILP
 
 __all__ = ["ScheduleDesign", "schedule_minimum_time", "milp_schedule", "improve_schedule",
-           "settled_schedule"]
+           "settled_schedule", "reversed_schedule"]
 
 #: the bracket of t_f grows (and shrinks) by this factor until it holds the minimum
 GROWTH = 1.1
@@ -228,21 +230,15 @@ def improve_schedule(lp, N, design, budget, tf_rtol):
     return design, kept
 
 
-def settled_schedule(lp, N, design, sticks=()):
-    """The schedule the design's solution asks for: stuck on the intervals where its body
-    creeps at the velocity floor (within ``CREEP_FLOORS`` floors at every point) and on
-    those that overlap ``sticks``, ``(start, end)`` times at which a simulation held the
-    body; None when that changes nothing."""
+def _creeping(lp, N, design):
+    """Whether each interval's body creeps along the velocity floor: within
+    ``CREEP_FLOORS`` floors at every point of the interval (False on stuck intervals and
+    on the first and last)."""
     plant, sol = lp.plant, design.solution
-    modes = design.schedule.array().copy()
-    dt = design.tf / N
-    for start, end in sticks:
-        first, last = int(np.floor(start / dt)), int(np.ceil(end / dt))
-        for k in range(max(first, 1), min(last, N - 1)):
-            modes[k] = 0
+    modes = design.schedule.array()
     cv = plant.velocity_row
     limit = CREEP_FLOORS * lp.floor
-    changed = False
+    creeping = np.zeros(N, dtype=bool)
     for k in range(1, N - 1):
         mode = int(modes[k])
         if mode == 0:
@@ -250,8 +246,39 @@ def settled_schedule(lp, N, design, sticks=()):
         drive = np.r_[sol.inputs[:, k], -mode * lp.m.coulomb]
         v = [cv @ sol.states[:, k]] + [cv @ (Phi @ sol.states[:, k] + Gam @ drive)
                                        for Phi, Gam in lp.flows(design.tf, N, mode)]
-        if max(mode * np.asarray(v)) <= limit:
+        creeping[k] = max(mode * np.asarray(v)) <= limit
+    return creeping
+
+
+def settled_schedule(lp, N, design, sticks=()):
+    """The schedule the design's solution asks for: stuck on the intervals where its body
+    creeps at the velocity floor (within ``CREEP_FLOORS`` floors at every point) and on
+    those that overlap ``sticks``, ``(start, end)`` times at which a simulation held the
+    body; None when that changes nothing."""
+    modes = design.schedule.array().copy()
+    dt = design.tf / N
+    for start, end in sticks:
+        first, last = int(np.floor(start / dt)), int(np.ceil(end / dt))
+        for k in range(max(first, 1), min(last, N - 1)):
             modes[k] = 0
-            changed = True
-    changed |= not np.array_equal(modes, design.schedule.array())
+    modes[_creeping(lp, N, design)] = 0
+    changed = not np.array_equal(modes, design.schedule.array())
     return MotionSchedule(modes) if changed else None
+
+
+def reversed_schedule(lp, N, design):
+    """The schedule that reverses the body where the design's body rests in mid-move:
+    its creeping intervals after the first run that slides turned against that run's
+    sense (the velocity floor is where the sign rows hold the solution back: the
+    voice-coil motor's forward design rests at 54-63 % of ``t_f``, where the published
+    optimum moves backwards); None when the body never rests in mid-move."""
+    modes = design.schedule.array().copy()
+    creeping = _creeping(lp, N, design)
+    sliding = np.flatnonzero(modes != 0)
+    if sliding.size == 0:
+        return None
+    creeping[:sliding[0] + 1] = False
+    if not creeping.any():
+        return None
+    modes[creeping] = -int(modes[sliding[0]])
+    return MotionSchedule(modes)

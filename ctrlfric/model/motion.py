@@ -90,10 +90,15 @@ def _per_control(value, m, name, default=None):
     return arr
 
 
-def _time_scale(plant, length, span):
+def _time_scale(plant, change, span):
     """``T``: the larger of half the slowest mode's period and the time the outputs take
-    to move ``L`` at full input through their relative degree ``r`` (``(r! L / a)^(1/r)``)."""
-    A, B, C = plant.A, plant.B, np.asarray(plant.sys.C, float)
+    to make their changes ``change`` at full input through their relative degrees ``r``
+    (``(r! |c_i| / a_i)^(1/r)``, the slowest of the outputs that change; a velocity
+    output that starts and ends at rest does not count)."""
+    A, B = plant.A, plant.B
+    C = np.asarray(plant.sys.C, float)
+    if not C.shape[0]:
+        C = np.eye(A.shape[0])
     w = np.abs(np.linalg.eigvals(A))
     # rigid-body modes: eigenvalues of a nilpotent block in another basis are only zero to
     # the square root of rounding (1e-8 |A|), so modes below 1e-6 |A| count as rigid
@@ -101,10 +106,14 @@ def _time_scale(plant, length, span):
     half_period = float(np.pi / slow.min()) if slow.size else 0.0
     reach = 0.0
     power = B * span[None, :]
+    pending = np.abs(change) > 1e-12 * np.abs(change).max()
     for r in range(1, A.shape[0] + 1):
-        gain = float(np.max(np.abs(C @ power).sum(axis=1)))
-        if gain > 1e-12 * np.abs(C).max() * np.abs(power).max() and gain > 0:
-            reach = (factorial(r) * length / gain) ** (1.0 / r)
+        gains = np.abs(C @ power).sum(axis=1)
+        moved = pending & (gains > 1e-12 * np.abs(C).max() * np.abs(power).max())
+        for i in np.flatnonzero(moved):
+            reach = max(reach, (factorial(r) * abs(change[i]) / gains[i]) ** (1.0 / r))
+        pending &= ~moved
+        if not pending.any():
             break
         power = A @ power
     return max(half_period, reach)
@@ -236,7 +245,7 @@ class GeneralManoeuvre(FrictionForces):
                 raise CtrlfricError("with motion='forward' the frictional body must move: it "
                                     "cannot return to its start; use motion='any'")
         put(self, "direction", direction)
-        T = _time_scale(plant, length, self.span)
+        T = _time_scale(plant, change if C.shape[0] else xf - x0, self.span)
         put(self, "time_scale", T)
         put(self, "state_scale", _state_scale(plant, self.span, T, x0, xf))
 

@@ -20,11 +20,12 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import expm
 
+from ..config import get
 from ..model.schedule import STUCK
 from .simulate import friction_response
 from .verify import acceptance_thresholds
 
-__all__ = ["MotionVerification", "propagate_schedule", "verify_motion"]
+__all__ = ["MotionVerification", "propagate_schedule", "sliding_flow", "verify_motion"]
 
 #: points per interval of the dense sign and stiction checks
 CHECK_POINTS = 64
@@ -81,6 +82,12 @@ def _models(plant):
     return {1: sliding, -1: sliding, STUCK: (*plant.clamped(), None)}
 
 
+def sliding_flow(plant, tau):
+    """``(Phi, Gamma)`` of the sliding model over ``tau``: ``x(tau) = Phi x + Gamma
+    [u; f]`` with the controls ``u`` and the friction force ``f`` (``-s f_c``)."""
+    return _flow(plant.A, plant.B, plant.friction_column, tau)
+
+
 def _flow(A, B, bf, tau):
     n, m = B.shape
     cols = m + (bf is not None)
@@ -119,8 +126,9 @@ def propagate_schedule(plant, time, inputs, modes, coulomb, initial_state, point
     return np.column_stack(out)
 
 
-def verify_motion(manoeuvre, time, inputs, modes):
-    """Verify the input ``inputs`` (shape ``(m, N)``) with the schedule ``modes``.
+def verify_motion(manoeuvre, time, inputs, modes, refined=False):
+    """Verify the input ``inputs`` (shape ``(m, N)``) with the schedule ``modes`` on the
+    intervals of ``time`` (any increasing grid).
 
     The design passes when the propagated final state is within
     ``verify.linear_rtol`` of the target (scaled by ``D``), the inputs within
@@ -129,7 +137,9 @@ def verify_motion(manoeuvre, time, inputs, modes):
     holds it on the stuck intervals to ``1e-6`` of ``f_s``, and the
     stick-slip simulation ends within ``verify.position_rtol`` of the target
     (scaled by ``D``; ``verify.stiction_position_rtol`` where the schedule
-    holds the body stuck after it has moved).
+    holds the body stuck after it has moved).  ``refined=True`` (an input with
+    exact switch times, :func:`ctrlfric.refine_motion.refine_motion`) judges the
+    travel by ``verify.refined_backward_rtol`` instead.
 
     Returns
     -------
@@ -150,7 +160,7 @@ def verify_motion(manoeuvre, time, inputs, modes):
         v = plant.velocity_row @ dense
         speed = manoeuvre.length / tf
         fs = max(manoeuvre.static, 1e-300)
-        dt = tf / len(modes)
+        widths = np.diff(time)
         started = False
         for k, mode in enumerate(modes):
             seg = slice(k * CHECK_POINTS, (k + 1) * CHECK_POINTS + 1)
@@ -158,13 +168,15 @@ def verify_motion(manoeuvre, time, inputs, modes):
                 started = True
                 against = np.maximum(-mode * v[seg], 0.0)
                 sign = max(sign, float(np.max(against)) / speed)
-                travel += float(np.sum(0.5 * (against[1:] + against[:-1])) * dt / CHECK_POINTS)
+                travel += float(np.sum(0.5 * (against[1:] + against[:-1])) * widths[k]
+                                / CHECK_POINTS)
             else:
                 restick |= started
                 u = np.repeat(inputs[:, k:k + 1], CHECK_POINTS + 1, axis=1)
                 force = plant.applied_force(dense[:, seg], u)
                 stiction = max(stiction, float(np.max(np.abs(force))) / fs - 1.0)
-    limits = acceptance_thresholds(restick)
+    limits = acceptance_thresholds(restick, backward_rtol=get("verify.refined_backward_rtol")
+                                   if refined else None)
     response = friction_response(plant.sys, time, inputs, manoeuvre.friction
                                  if manoeuvre.friction is not None else None,
                                  manoeuvre.initial_state)
