@@ -1,6 +1,8 @@
 """Exact switch and reversal times of general designs (ctrlfric.refine_motion), against
 closed forms, the published voice-coil motor solution and the tests' own simulation."""
 
+from types import SimpleNamespace
+
 import control as ct
 import numpy as np
 import pytest
@@ -9,6 +11,8 @@ from hypothesis import strategies as st
 from test_motion import _event_simulation, _lagged_plant, motor_plant
 
 import ctrlfric as cf
+from ctrlfric._lp.schedule_search import reversed_schedule
+from ctrlfric.model.schedule import MotionSchedule
 from ctrlfric.refine_motion import _merged, _verified, motion_structure
 
 
@@ -52,8 +56,6 @@ def test_the_motor_refined_is_the_published_solution():
     target = np.array([0.01, 0, 0.01, 0, 0])
     res = cf.design_motion(motor, target, umax=3, friction=friction, num_samples=40,
                            motion="any", milp=False)
-    # the search tried reversing the motor mass where its forward design rests
-    assert "reversed rests" in [name for name, _ in res.tried]
     ref = cf.refine(res)
     assert ref.success, ref.message
     assert ref.segment_inputs[0].tolist() == [3, -3, 3, -3, 3]
@@ -122,3 +124,20 @@ def test_refine_refuses_what_it_cannot_refine():
     res.success = False
     out = cf.refine(res)
     assert not out.success and out.stopped == "refused"
+
+
+def test_the_reversed_schedule_turns_the_mid_move_rests_against_the_run():
+    """Where a forward solution's body rests on the velocity floor in mid-move (not at
+    the start or the end), the candidate schedule moves it backwards there."""
+    v = np.array([0, 0, 1, 2, 1e-9, 1e-9, 2, 1, 0])  # at the samples; held on each interval
+    N = v.size - 1
+    lp = SimpleNamespace(plant=SimpleNamespace(velocity_row=np.array([0.0, 1.0])),
+                         floor=1e-9, m=SimpleNamespace(coulomb=1.0),
+                         flows=lambda tf, N, mode: [(np.eye(2), np.zeros((2, 2)))] * 4)
+    design = SimpleNamespace(schedule=MotionSchedule([0, 1, 1, 1, 1, 1, 1, 1]), tf=1.0,
+                             solution=SimpleNamespace(states=np.vstack([np.zeros(N + 1), v]),
+                                                      inputs=np.zeros((1, N))))
+    assert reversed_schedule(lp, N, design).array().tolist() == [0, 1, 1, 1, -1, -1, 1, 1]
+    moving = SimpleNamespace(schedule=design.schedule, tf=1.0, solution=SimpleNamespace(
+        states=np.vstack([np.zeros(N + 1), v + 1.0]), inputs=np.zeros((1, N))))
+    assert reversed_schedule(lp, N, moving) is None
