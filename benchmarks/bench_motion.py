@@ -7,6 +7,8 @@ Run: ``python benchmarks/bench_motion.py [--samples 100] [--milp-samples 20]``. 
   and any-motion designs (t_f, switches, stuck intervals, reversals, LPs, seconds), and the
   sign MILP's global bound on its own grid against the forward design on that grid;
 * forward-only against any motion over the Coulomb friction (how much reversing saves);
+* exact switch and reversal times (``cf.refine``) of the any-motion designs at several N
+  against the published solution (the published input run through the same model);
 * the paper's two-mass chain in a random modal-like basis against the paper engine
   (frictionless; t_f to 1e-10 relative brackets).
 """
@@ -72,6 +74,26 @@ def main():
         print(f"{fc:8.2f} {1e3 * f.tf:13.4f} {1e3 * a.tf:10.4f} {100 * (1 - a.tf / f.tf):8.2f} "
               f"{len(a.reversal_times):9d} {f.design_seconds:6.1f} {a.design_seconds:6.1f}"
               f"{'' if f.success and a.success else '  NOT VERIFIED'}")
+    print()
+    print("exact switch times (cf.refine of the any-motion designs, no MILP) against the "
+          "published solution")
+    published = {"switches": [0.0416854, 0.0525894, 0.0786491, 0.0878590], "tf": 0.0886180}
+    pub = cf.friction_response(motor, [0, *published["switches"], published["tf"]],
+                               [3, -3, 3, -3, 3], friction)
+    miss = np.abs(pub.final_state - np.asarray(target))[[0, 2]].max() / 0.01
+    pub_rev = [t for t, kind in pub.events if kind == "reversal"]
+    print(f"{'published':>10s} t_f {1e3 * published['tf']:.5f} ms, switches "
+          f"{np.round(1e3 * np.array(published['switches']), 5)} ms, reversals on this model "
+          f"{np.round(1e3 * np.array(pub_rev), 5)} ms, positions miss by {miss:.1e} L")
+    for N3 in (30, 40, 60, 100):
+        a = cf.design_motion(motor, target, umax=3, friction=friction, num_samples=N3,
+                             motion="any", milp=False)
+        r = cf.refine(a)
+        print(f"{'N = ' + str(N3):>10s} t_f {1e3 * r.tf:.5f} ms, switches "
+              f"{np.round(1e3 * r.switch_times[0], 5)} ms, reversals "
+              f"{np.round(1e3 * np.array(r.reversal_times), 5)} ms; sampled {1e3 * a.tf:.4f} ms "
+              f"({a.method}, {a.design_seconds:.1f} s), refined in {r.seconds:.1f} s "
+              f"({r.iterations} simulations, {r.method}), {r.message}")
     print()
     ex = cf.paper.two_mass_example()
     chain = ex.sys

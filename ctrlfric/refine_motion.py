@@ -18,7 +18,18 @@ matrix exponentials between events located to round-off):
   solved by least squares (``method='newton'``);
 * with more segments, ``t_f = sum(d)`` is minimised subject to them and
   ``d >= 0`` (SLSQP, ``method='minimum-time'``); segments that shrink to
-  zero are removed and the rest solved again.
+  zero are removed and the rest solved again; slivers shorter than
+  ``SLIVER_RTOL t_f`` that remain are tried without, kept out where the
+  result is verified and no slower.
+
+The stick-slip model can meet the final state on several branches: where the
+solution has the body stop before ``t_f`` and held while the rest settles, the
+branch where it comes to rest exactly at ``t_f`` is solved from it as well,
+and the faster verified input is kept (on the voice-coil motor, 88.6100
+against 88.6185 ms).  The result is the exact solution of the structure near
+the sampled input, a local optimum; grids that lead to different branches
+give different answers (a lagged actuator: 2.6074 s from N = 24, 2.5897 s
+from N = 48), the motor the same 88.60998 ms from N = 30 to 100.
 
 The body's modes are not prescribed: the simulation breaks it away, reverses
 and stops it where the friction model says, so the reversal times and stuck
@@ -60,6 +71,8 @@ SOLVE_TOL = 1e-10
 PRUNE_RTOL = 1e-9
 #: the failure of a forward design's refined input that reverses the body
 REVERSES = "the refined input reverses the body"
+#: segments shorter than this fraction of t_f after a verified solve are tried without
+SLIVER_RTOL = 1e-3
 #: relative step of the finite-difference Jacobian in the durations
 DIFF_STEP = 1e-8
 
@@ -194,7 +207,7 @@ def motion_structure(design):
     edges, pieces = [0.0, design.tf], []
     for j in range(design.inputs.shape[0]):
         lv, widths = level_pieces(design.inputs[j], dt, [man.umin[j], man.umax[j]],
-                                  man.span[j], split_end=True)
+                                  man.span[j], split_end=False)
         ends = np.cumsum(widths)
         pieces.append((lv, ends))
         edges.extend(ends[:-1])
@@ -403,6 +416,16 @@ def _refused(design, message, stopped, started, method="newton", iterations=0):
         design=design)
 
 
+def _better(a, b):
+    """``a`` is verified where ``b`` is not, or faster (by more than 1e-9), or as fast with
+    fewer segments."""
+    if a.success != b.success:
+        return a.success
+    if a.tf < b.tf * (1 - 1e-9):
+        return True
+    return a.tf <= b.tf * (1 + 1e-9) and a.breakpoints.size < b.breakpoints.size
+
+
 def _solved(design, eqs, d, method, max_iter):
     """Durations that meet the final state from the start ``d``, verified."""
     levels = eqs.levels
@@ -465,30 +488,47 @@ def refine_motion(design, *, max_seconds=None, max_iter=50):
     levels, d = motion_structure(design)
     n = design.manoeuvre.plant.nstates
     method = "newton" if d.size <= n else "minimum-time"
-    runs, best = 0, None
-    branches = [False]
-    if design.schedule is not None and design.schedule.array()[-1] != STUCK:
-        branches.append(True)
     forward = design.manoeuvre.motion == "forward" and design.manoeuvre.plant.frictional
-    for sliding_end in branches:
+    runs, best, kept = 0, None, False
+
+    def attempt(sliding_end, keep_forward, lv, start, how):
+        nonlocal runs, best, kept
+        eqs = _Shooting(design, lv, budget, sliding_end, keep_forward)
+        try:
+            out = _solved(design, eqs, start, how, max_iter)
+        finally:
+            runs += eqs.runs
+        if best is None or _better(out, best):
+            best, kept = out, keep_forward
+        return out
+
+    def settle(out):
+        """Where the body stopped before t_f and was held while the rest settled, the
+        branch where it comes to rest exactly at t_f, from this solution."""
+        stops = out.stuck_intervals[-1] if out.success and out.stuck_intervals else None
+        if stops is not None and stops[1] >= out.tf * (1 - 1e-12) and \
+                stops[0] < out.tf * (1 - 1e-9):
+            attempt(True, kept, out.segment_inputs, np.diff(out.breakpoints), "newton")
+
+    try:
         # a forward design's equations gain the travel against the move only where the
         # input found without it reverses the body (one more residual than unknowns)
-        for keep_forward in ((False, True) if forward else (False,)):
-            eqs = _Shooting(design, levels, budget, sliding_end, keep_forward)
-            try:
-                out = _solved(design, eqs, d, method, max_iter)
-            except OutOfTime:
-                if best is None:
-                    return _refused(design, f"stopped by its budget of {budget.seconds:g} s "
-                                    "before a verified answer", "budget", started, method,
-                                    runs + eqs.runs)
-                break
-            finally:
-                runs += eqs.runs
-            if best is None or (out.success, -out.tf) > (best.success, -best.tf):
-                best = out
-            if not (forward and REVERSES in out.message):
-                break
+        out = attempt(False, False, levels, d, method)
+        if forward and REVERSES in out.message:
+            attempt(False, True, levels, d, method)
+        first = best
+        settle(first)
+        widths = np.diff(first.breakpoints)
+        if first.success and np.any(widths < SLIVER_RTOL * first.tf):
+            # slivers the minimum-time solve left (a pulse pair of microseconds): the
+            # structure without them, solved again, kept where verified and no slower
+            lv, dw = _merged(first.segment_inputs, widths, SLIVER_RTOL * first.tf)
+            settle(attempt(False, kept, lv, dw * first.tf / np.sum(dw), "newton"))
+    except OutOfTime:
+        if best is None:
+            return _refused(design, f"stopped by its budget of {budget.seconds:g} s before a "
+                            "verified answer", "budget", started, method, runs)
+    best.method = method
     best.iterations = runs
     best.seconds = _time.perf_counter() - started
     return best

@@ -204,8 +204,10 @@ print(f"t_f = {1e3 * answer_4:.3f} ms, reversals at "
 # :::{dropdown} Worked solution, explained
 # With 0.1 N the fastest input found moves the motor mass backwards once in
 # mid-move, as the frictionless optimum does, and saves about half a percent; the
-# stick-slip simulation reverses at the same times.  With 2.1 N the excursion costs
-# more than it saves and the forward design is the fastest found.
+# stick-slip simulation reverses at the same times.  With 2.1 N the search on 40
+# intervals finds the forward design the fastest, but `cf.refine(rev)`, which
+# frees the switch times, reverses the motor mass as the published optimum does
+# (see the gallery page on the motor).
 # :::
 
 # %%

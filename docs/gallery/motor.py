@@ -14,10 +14,12 @@
 # ({doc}`../guide/general`) reads the plant with the friction force as a named
 # input column, and searches schedules of the motor mass's motion.
 #
-# The published time-optimal solution (its final time and switch times) could not
-# be consulted for this page, so no number of it is quoted here; the comparison
-# below is with the forward-only design, the frictionless design and the
-# sign MILP's global bound on its own grid.
+# The published time-optimal voltage is bang-bang, `+3, -3, +3, -3, +3` V, with
+# switches at 41.6854, 52.5894, 78.6491 and 87.8590 ms and `t_f = 88.6180 ms`; the
+# motor mass moves backwards between 48.00526 and 56.35593 ms (the values as
+# tabulated to seven digits with the benchmark).  Below: the sampled designs
+# (forward only, any motion, frictionless), their exact refinement, and the
+# published solution run through the same stick-slip model.
 
 # %%
 import control as ct
@@ -62,18 +64,66 @@ pd.DataFrame(rows)
 # %% [markdown]
 # Friction costs the motor 4 % of the frictionless time.  The motor mass is held
 # for the first interval while the current builds the force that breaks it away.
-# With any motion allowed, the search (the sign MILP on 20 intervals, the
-# frictionless design's velocity signs, moves of every change of mode) finds
-# nothing faster than the forward design; the MILP proves on its own 20-interval
-# grid that no schedule at all reaches the target before
+# With any motion allowed, the search finds the schedule that reverses the motor
+# mass where the forward design rests on its velocity floor (54-63 % of `t_f`);
+# the sign MILP on 20 intervals bounds what any schedule can reach on its own
+# grid:
 
 # %%
-coarse = cf.design_motion(motor, target, umax=3, friction=motor_friction, num_samples=20)
+print(f"tried: {[(name, round(1e3 * tf, 4)) for name, tf in anymotion.tried]} ms")
 print(f"MILP on 20 intervals: no schedule by {1e3 * anymotion.milp_tf_lower:.3f} ms, "
       f"its best {1e3 * anymotion.milp['tf']:.3f} ms")
-print(f"forward on 20 intervals: {1e3 * coarse.tf:.3f} ms, within "
-      f"{100 * (1 - anymotion.milp_tf_lower / coarse.tf):.2f} % of the best schedule there")
 print(anymotion.proof)
+
+# %%
+cplt = anymotion.plot(title="Voice-coil motor, any motion, N = 100")
+
+# %% [markdown]
+# ## Exact switch and reversal times, against the published solution
+#
+# `cf.refine` reads the voltage's bang-bang structure from the samples and solves
+# for its switch times on the stick-slip model itself: the body breaks away,
+# reverses and stops where the friction model says, so the reversal times are the
+# simulation's events.  The refinement of the N = 100 design and the published
+# solution, both run through the same stick-slip simulation:
+
+# %%
+refined = cf.refine(anymotion)
+published_switches = [0.0416854, 0.0525894, 0.0786491, 0.0878590]
+published_tf = 0.0886180
+published = cf.friction_response(motor, [0, *published_switches, published_tf],
+                                 [3, -3, 3, -3, 3], motor_friction)
+missed = np.abs(published.final_state - target)[[0, 2]].max() / 0.01
+ours = cf.friction_response(motor, refined.breakpoints, refined.segment_inputs,
+                            motor_friction)
+pd.DataFrame({
+    "": ["switch 1", "switch 2", "switch 3", "switch 4", "reversal 1", "reversal 2", "t_f"],
+    "published [ms]": np.round(1e3 * np.r_[published_switches,
+                                           [t for t, k in published.events
+                                            if k == "reversal"], published_tf], 4),
+    "refined [ms]": np.round(1e3 * np.r_[refined.switch_times[0], refined.reversal_times,
+                                         refined.tf], 4)})
+
+# %%
+print(f"published input on this model: positions miss the target by {missed:.1e} L")
+print(f"refined input: {refined.message}; stick-slip final error "
+      f"{refined.residual:.1e} (scaled), {refined.seconds:.1f} s")
+
+# %% [markdown]
+# The refined voltage has the published structure: four switches, the motor mass
+# breaking away at 0.124 ms, reversing near 48 ms and again near 56 ms.  Every time
+# lies about 8 us (0.009 %) before the published one; the published input, run
+# through this model, misses the target by 2e-4 `L`, while the refined one meets it
+# to round-off, so the published figures (seven digits from the benchmark's own
+# integration) and this model differ at that level.  The refinement does not
+# depend on the grid: the designs at N = 30, 40, 60 and 100 refine to the same
+# `t_f = 88.60998 ms` (`benchmarks/bench_motion.py`).  Against the sampled designs
+# at N = 100, the exact input is 1.3 % faster than the forward design and 1.1 %
+# faster than the reversing one: most of the gap is the sampled stuck start, which
+# lasts a whole interval (0.9 ms) where the exact breakaway comes at 0.124 ms.
+
+# %%
+cplt = refined.plot()
 
 # %%
 cplt = anymotion.plot(title="Voice-coil motor, any motion, N = 100")
@@ -81,11 +131,12 @@ cplt = anymotion.plot(title="Voice-coil motor, any motion, N = 100")
 # %% [markdown]
 # ## How much reversing saves, against friction
 #
-# The frictionless optimum moves the motor mass backwards once in mid-move.  Where
-# friction is light, the fastest input keeps that reversal; from about 0.5 N on, the
-# backward excursion costs more than it saves and the forward design is the
-# fastest found (N = 40, schedules from the forward start, the frictionless signs
-# and the moves; no MILP):
+# The frictionless optimum moves the motor mass backwards once in mid-move.  On a
+# coarse grid (N = 40; schedules from the forward start, the frictionless signs,
+# the forward design's rests and the moves; no MILP) the sampled search keeps
+# that reversal where friction is light, and finds the forward design the fastest
+# from about 0.5 N on; the exact refinement of the same designs (motion `'any'`)
+# reverses at every friction level here, 2.1 N included:
 
 # %%
 rows = []
@@ -94,16 +145,18 @@ for fc in (0.1, 0.5, 1.0, 2.1):
     f = cf.design_motion(motor, target, umax=3, friction=fr, num_samples=40, tf_rtol=1e-6)
     a = cf.design_motion(motor, target, umax=3, friction=fr, num_samples=40, tf_rtol=1e-6,
                          motion="any", milp=False)
+    exact = cf.refine(a)
     rows.append({"f_c [N]": fc, "forward t_f [ms]": round(1e3 * f.tf, 4),
                  "any t_f [ms]": round(1e3 * a.tf, 4),
                  "saved [%]": round(100 * (1 - a.tf / f.tf), 2),
-                 "reversals": len(a.reversal_times), "verified": f.success and a.success})
+                 "exact t_f [ms]": round(1e3 * exact.tf, 4) if exact.success else None,
+                 "exact reversals": len(exact.reversal_times),
+                 "verified": f.success and a.success and exact.success})
 pd.DataFrame(rows)
 
 # %% [markdown]
-# The reversals are real: the stick-slip simulation of the 0.1 N design, which is
-# given only the input, reverses the motor mass at the schedule's reversal times.
-# This differs from the filing of this page's issue, which reported reversing to
-# save about 14 % on the motor at 2.1 N with a sampled LP of its own; at 2.1 N we
-# find no saving, and the MILP bound above limits what any schedule could save on
-# its 20-interval grid.
+# The reversals are real: the stick-slip simulation, which is given only the
+# input, reverses the motor mass at the reported times.  The filing of this page's
+# issue reported reversing to save about 14 % at 2.1 N with a sampled LP of its
+# own; measured here, the exact reversing optimum is 1.3 % below the forward design
+# at N = 100 and 0.24 % below it on the same grid (89.565 against 89.784 ms).

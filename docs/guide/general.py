@@ -103,9 +103,49 @@ print(reverse.proof)
 cplt = reverse.plot(title="Voice-coil motor, 0.1 N, any motion")
 
 # %% [markdown]
-# With the motor's 2.1 N the backward excursion costs more than it saves: the
-# forward design is the fastest found, and the MILP's bound on its own grid
-# agrees to its 1 % bracket (see the gallery page {doc}`../gallery/motor`).
+# With the motor's 2.1 N the sampled search on a coarse grid finds the forward
+# design the fastest; on a fine grid (N = 100) and in exact switch times the
+# fastest input reverses the motor mass, as the published optimum does (next
+# section, and the gallery page {doc}`../gallery/motor`).
+
+# %% [markdown]
+# ## Exact switch and reversal times
+#
+# `cf.refine` (or `design.refine()`) takes a `MotionDesign`, reads each control's
+# bang-bang structure from its samples and solves for the switch times on the
+# stick-slip model itself, so that the body breaks away, reverses and stops
+# where the friction model says ({func}`ctrlfric.refine_motion.refine_motion`).
+# With as many segments as states the final state gives as many equations as
+# unknowns; with more, `t_f` is minimised subject to them and the segments that
+# shrink to nothing are dropped.  The motor at its real 2.1 N:
+
+# %%
+real = cf.Friction(2.1, 2.1, velocity="v1", input="Ff")
+sampled = cf.design_motion(motor, [0.01, 0, 0.01, 0, 0], umax=3, friction=real,
+                           num_samples=40, motion="any", milp=False)
+exact = cf.refine(sampled)
+print(f"sampled t_f = {1e3 * sampled.tf:.4f} ms ({sampled.method}), "
+      f"exact t_f = {1e3 * exact.tf:.5f} ms")
+print("switches [ms]:", np.round(1e3 * exact.switch_times[0], 4))
+print("reversals [ms]:", np.round(1e3 * np.array(exact.reversal_times), 4))
+print("stuck [ms]:", [(round(1e3 * a, 4), round(1e3 * b, 4)) for a, b in exact.stuck_intervals])
+print(exact.message)
+
+# %% [markdown]
+# The sampled design on 40 intervals does not reverse, but its structure does once
+# the switch times are free: the exact input reverses the motor mass at 48.0 and
+# 56.3 ms and reaches in 88.610 ms, the published optimum to 0.009 %.  The
+# refined input is verified like a design: propagated in the modes of the
+# simulation's events, with the sign and stiction checks, and the stick-slip
+# final state within `verify.position_rtol`; its `t_f` may lie below the sampled
+# one by at most one interval per switch and change of mode.  A `motion='forward'`
+# design whose exact input would move the body backwards is solved again with its
+# backward travel as one more condition; where its body rests in mid-move (an
+# arc the sampled input holds with interior values, not bang-bang), the
+# refinement fails and says so, and the sampled design stays the answer.
+
+# %%
+cplt = exact.plot()
 
 # %% [markdown]
 # ## What is proved
@@ -131,6 +171,11 @@ cplt = reverse.plot(title="Voice-coil motor, 0.1 N, any motion")
 # A schedule can also be prescribed: `cf.design_motion(..., schedule=[0, 1, 1, ...])`
 # gives its minimum time without a search.
 #
+# * `refine` finds the exact solution of the sampled design's structure nearest
+#   its samples: a local optimum.  The stick-slip model can meet the final state
+#   on several branches (the body stopping early and held while the rest settles,
+#   or a brief reversal near the end), and two grids can lead to two of them; on
+#   a random lagged actuator N = 24 and N = 48 gave 2.6074 and 2.5897 s.
+#
 # Not yet available for these plants: positive pulses, desensitized and
-# range-robust designs, user constraints and `refine` (exact switch and reversal
-# times); the call says so.
+# range-robust designs and user constraints; the call says so.
