@@ -10,7 +10,7 @@ import numpy as np
 __all__ = ["level_pieces"]
 
 
-def level_pieces(u, dt, levels, span, split_end=False):
+def level_pieces(u, dt, levels, span):
     """Levels and durations of a sampled input (samples ``u``, interval ``dt``).
 
     A sample within ``1e-3 span`` of a level belongs to it.  A run of at most
@@ -19,12 +19,7 @@ def level_pieces(u, dt, levels, span, split_end=False):
     short pulse at the bound in its direction.  Longer runs (interior arcs)
     go sample by sample to the nearest level.  So samples at a switch and
     interior-point round-off create no segments, and the structure is the
-    same for any ``N`` that resolves the input.  With ``split_end`` (the
-    general refinement) a run of at most two samples at the end is split by its
-    impulse between the level before it and the other extreme level (the last
-    sample of a design that settles at its hold input is such a run); a run at
-    the start goes to the level after it (a sampled design holds its body stuck
-    there with interior samples that a continuous input does not need).
+    same for any ``N`` that resolves the input.
 
     Returns
     -------
@@ -52,12 +47,6 @@ def level_pieces(u, dt, levels, span, split_end=False):
         if end - k <= 2 and not np.isnan(a) and not np.isnan(b) and a != b:
             f = float(np.clip((impulse - b * width) / ((a - b) * width), 0.0, 1.0))
             pieces += [(float(a), f * width), (float(b), (1 - f) * width)]
-        elif split_end and end - k <= 2 and end == u.size and not np.isnan(a):
-            far = levels[0] if a == levels[-1] else levels[-1]
-            f = float(np.clip((impulse - far * width) / ((a - far) * width), 0.0, 1.0))
-            pieces += [(float(a), f * width), (float(far), (1 - f) * width)]
-        elif split_end and end - k <= 2 and k == 0 and not np.isnan(b):
-            pieces.append((float(b), width))
         elif end - k <= 2 and not np.isnan(a) and a == b:
             top = levels[-1] if impulse > a * width else levels[0]
             f = float(np.clip((impulse - a * width) / ((top - a) * width), 0.0, 1.0))

@@ -565,28 +565,35 @@ def refine(result, method="auto", *, max_seconds=None, max_iter=50, tol=1e-12,
 
     Parameters
     ----------
-    result : DesignResult
+    result : DesignResult or MotionDesign
         A verified design from :func:`ctrlfric.design_rest_to_rest` (not
-        range-robust).
+        range-robust), or from :func:`ctrlfric.design_motion` (refined by
+        :func:`ctrlfric.refine_motion.refine_motion`, which returns a
+        :class:`~ctrlfric.RefinedMotion`).
     method : {'auto', 'newton', 'shooting'}
         ``'auto'``: the linear model (Newton or minimum time) when the design
-        never sticks, shooting otherwise.
+        never sticks, shooting otherwise; a MotionDesign is always refined on
+        its stick-slip model (``'auto'`` or ``'shooting'``).
     max_seconds : float, optional
-        Time budget (default ``config.defaults['refine.max_seconds']``, 5 s).
+        Time budget (default ``config.defaults['refine.max_seconds']``, 5 s;
+        ``'refine.motion_max_seconds'``, 60 s, for a MotionDesign).
         A refinement that exceeds it stops with ``stopped='budget'`` and
         ``success=False``.
     max_iter : int
         Newton iterations (minimum time: SLSQP iterations / 4; shooting:
         function evaluations per unknown).
     tol : float
-        Target residual of the solved equations (scaled final state).
+        Target residual of the solved equations (scaled final state); a
+        MotionDesign's target is ``refine_motion.SOLVE_TOL`` (1e-10), and its
+        verification grid is its switch and event times (``dense_points`` is
+        for the paper's designs).
     dense_points : int
         Size of the uniform grid added to the switch times for the dense
         check of the refined input.
 
     Returns
     -------
-    RefinedDesign
+    RefinedDesign or RefinedMotion
 
     Raises
     ------

@@ -193,8 +193,7 @@ def motion_structure(design):
     """Segments of constant controls read from a design's samples.
 
     Each control's samples become pieces at its bounds
-    (:func:`ctrlfric.levels.level_pieces`, a short run at the end split by its
-    impulse between the bounds); the pieces' edges of all controls
+    (:func:`ctrlfric.levels.level_pieces`); the pieces' edges of all controls
     are merged (edges within ``1e-12 t_f`` are one).
 
     Returns
@@ -207,7 +206,7 @@ def motion_structure(design):
     edges, pieces = [0.0, design.tf], []
     for j in range(design.inputs.shape[0]):
         lv, widths = level_pieces(design.inputs[j], dt, [man.umin[j], man.umax[j]],
-                                  man.span[j], split_end=False)
+                                  man.span[j])
         ends = np.cumsum(widths)
         pieces.append((lv, ends))
         edges.extend(ends[:-1])

@@ -216,12 +216,44 @@ assert answer_4 < fwd.tf and len(rev.reversal_times) == 2
 assert sum(kind == "reversal" for _, kind in rev.verification.nonlinear_events) == 2
 
 # %% [markdown]
+# ### The real motor, in exact switch times
+#
+# A sampled design switches only on its grid.  `cf.refine` frees the switch times
+# and solves them on the stick-slip model, so the body breaks away, reverses and
+# stops where the friction model says.  At the motor's 2.1 N, against the
+# published time-optimal voltage (Christiansen, Maurer and Zirn, CDC 2008:
+# switches at 41.6854, 52.5894, 78.6491, 87.8590 ms, $t_f$ = 88.6180 ms, the motor
+# mass backwards between 48.005 and 56.356 ms):
+
+# %%
+real = cf.Friction(2.1, 2.1, velocity="v1", input="Ff")
+sampled = cf.design_motion(motor, [0.01, 0, 0.01, 0, 0], umax=3, friction=real,
+                           num_samples=40, motion="any", milp=False)
+exact = cf.refine(sampled)
+print(f"sampled (N = 40): t_f = {1e3 * sampled.tf:.3f} ms, "
+      f"{len(sampled.reversal_times)} reversals")
+print(f"exact: t_f = {1e3 * exact.tf:.4f} ms, switches "
+      f"{np.round(1e3 * exact.switch_times[0], 4)} ms, reversals "
+      f"{np.round(1e3 * np.array(exact.reversal_times), 4)} ms ({exact.message})")
+
+# %% [markdown]
+# The grid of 40 intervals hides the reversal; in exact times the fastest input
+# moves the motor mass backwards, as the published one does, and every time lies
+# within 8 us of the published value.
+
+# %%
+# check: the published structure, to 1e-5 s
+assert len(exact.switch_times[0]) == 4 and len(exact.reversal_times) == 2
+assert abs(exact.tf - 0.0886180) < 1e-5
+
+# %% [markdown]
 # ## Summary
 #
 # * Friction is nonlinear, but with the velocity kept positive it is a
 #   constant bias and the design stays an LP (Eqs. 4, 10, 11).
 # * With the body's motion prescribed per interval it stays an LP for any plant
-#   and any body; a search over schedules lets the body stop and reverse.
+#   and any body; a search over schedules lets the body stop and reverse, and
+#   `cf.refine` gives its exact switch and reversal times.
 # * Every design is run through the stick-slip simulator; for long moves it
 #   agrees with the LP.
 # * Next lesson: short moves, where the LP's answer makes the body stick.
