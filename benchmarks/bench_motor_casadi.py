@@ -1,14 +1,15 @@
 """The voice-coil motor (issue 24) by the nonlinear-programming peer: CasADi + IPOPT.
 
-Run: ``python benchmarks/bench_motor_casadi.py [--samples 40 100] [--out FILE]`` (needs
-``pip install -e ".[bench]"``).
+Run: ``python benchmarks/bench_motor_casadi.py [--samples 40 100] [--delta 1e-2 1e-3 1e-4]
+[--out FILE]`` (needs ``pip install -e ".[bench]"``).
 
 The motor of Christiansen, Maurer and Zirn (CDC 2008) at 2.1 N, 10 mm rest to rest,
 ``|U| <= 3 V``, as the NLP a user would write: ``N`` piecewise-constant voltages, the
 free final time by time scaling, RK4 multiple shooting (4 steps an interval, for the
 1000 1/s electrical mode), and the Coulomb friction smoothed to ``-F_R tanh(v1 /
-delta)`` (an NLP cannot take the sign; ``delta`` = 1e-4 m/s against a peak of 0.24
-m/s).  IPOPT starts from a naive guess (``+3 V`` for the first half, ``-3 V`` after,
+delta)`` (an NLP cannot take the sign; ``delta`` from 1e-2 to 1e-4 m/s against a peak
+velocity of 0.24 m/s: the smaller, the closer to the friction model and the stiffer the
+NLP).  IPOPT starts from a naive guess (``+3 V`` for the first half, ``-3 V`` after,
 ``t_f`` = 0.1 s, states on the straight line) and from ctrlfric's sampled design on
 the same grid (a warm start).  Each answer's input is run through ctrlfric's
 stick-slip simulation (stiction and the exact sign), whose final positions are
@@ -28,8 +29,6 @@ import numpy as np
 
 import ctrlfric as cf
 
-#: smoothing velocity of the friction's sign (m/s)
-DELTA = 1e-4
 #: RK4 steps an interval
 STEPS = 4
 
@@ -42,7 +41,7 @@ def motor():
     return ct.ss(A, B, np.eye(5), 0, states=["x1", "v1", "x2", "v2", "I"], inputs=["U", "Ff"])
 
 
-def ipopt_minimum_time(sys_, xf, umax, fr, N, guess_tf, guess_u, guess_x):
+def ipopt_minimum_time(sys_, xf, umax, fr, N, guess_tf, guess_u, guess_x, delta):
     """Minimum time by IPOPT: (tf, U, seconds, status)."""
     A, B = np.asarray(sys_.A), np.asarray(sys_.B)
     opti = casadi.Opti()
@@ -53,7 +52,7 @@ def ipopt_minimum_time(sys_, xf, umax, fr, N, guess_tf, guess_u, guess_x):
 
     def f(x, u):
         return (casadi.mtimes(casadi.DM(A), x) + casadi.DM(B[:, 0]) * u
-                + casadi.DM(B[:, 1]) * (-fr * casadi.tanh(x[1] / DELTA)))
+                + casadi.DM(B[:, 1]) * (-fr * casadi.tanh(x[1] / delta)))
 
     for k in range(N):
         x = X[:, k]
@@ -87,6 +86,7 @@ def ipopt_minimum_time(sys_, xf, umax, fr, N, guess_tf, guess_u, guess_x):
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--samples", type=int, nargs="+", default=[40, 100])
+    parser.add_argument("--delta", type=float, nargs="+", default=[1e-2, 1e-3, 1e-4])
     parser.add_argument("--out", default=None)
     args = parser.parse_args()
     sys_ = motor()
@@ -95,7 +95,7 @@ def main():
     lines = [f"# {time.strftime('%Y-%m-%d %H:%M')}, {platform.node()} "
              f"({len(os.sched_getaffinity(0))} cores), Python {sys.version.split()[0]}, "
              f"ctrlfric {cf.__version__}, casadi {casadi.__version__} (IPOPT); friction "
-             f"smoothed by tanh(v1 / {DELTA:g}) in the NLP, exact in the simulation",
+             "smoothed by tanh(v1 / delta) in the NLP, exact in the simulation",
              f"{'N':>4} {'method':<34} {'t_f (ms)':>10} {'s':>7} {'status':<24} "
              "stick-slip miss (L)"]
     for line in lines:
@@ -123,11 +123,13 @@ def main():
         t = np.linspace(0, 0.1, N + 1)
         naive_u = np.where(t[:-1] < 0.05, 3.0, -3.0)
         naive_x = np.outer(xf, t / 0.1)
-        tf, u, secs, status = ipopt_minimum_time(sys_, xf, 3.0, 2.1, N, 0.1, naive_u, naive_x)
-        report(N, "IPOPT, naive start", tf, secs, status, u)
-        tf, u, secs, status = ipopt_minimum_time(sys_, xf, 3.0, 2.1, N, res.tf, res.inputs[0],
-                                                 res.states)
-        report(N, "IPOPT, from ctrlfric's design", tf, secs, status, u)
+        for delta in args.delta:
+            tf, u, secs, status = ipopt_minimum_time(sys_, xf, 3.0, 2.1, N, 0.1, naive_u,
+                                                     naive_x, delta)
+            report(N, f"IPOPT, delta {delta:g}, naive start", tf, secs, status, u)
+            tf, u, secs, status = ipopt_minimum_time(sys_, xf, 3.0, 2.1, N, res.tf,
+                                                     res.inputs[0], res.states, delta)
+            report(N, f"IPOPT, delta {delta:g}, from ctrlfric", tf, secs, status, u)
     if args.out:
         with open(args.out, "w", encoding="utf-8") as out:
             out.write("\n".join(lines) + "\n")

@@ -139,7 +139,8 @@ def verify_motion(manoeuvre, time, inputs, modes, refined=False):
     (scaled by ``D``; ``verify.stiction_position_rtol`` where the schedule
     holds the body stuck after it has moved).  ``refined=True`` (an input with
     exact switch times, :func:`ctrlfric.refine_motion.refine_motion`) judges the
-    travel by ``verify.refined_backward_rtol`` instead.
+    travel by ``verify.refined_backward_rtol`` instead, and the stick-slip final
+    state by ``verify.position_rtol`` even where the body sticks again.
 
     Returns
     -------
@@ -175,7 +176,10 @@ def verify_motion(manoeuvre, time, inputs, modes, refined=False):
                 u = np.repeat(inputs[:, k:k + 1], CHECK_POINTS + 1, axis=1)
                 force = plant.applied_force(dense[:, seg], u)
                 stiction = max(stiction, float(np.max(np.abs(force))) / fs - 1.0)
-    limits = acceptance_thresholds(restick, backward_rtol=get("verify.refined_backward_rtol")
+    # a refined input is solved on the stick-slip model itself: its final state is judged
+    # by the sliding figures even where the body sticks again
+    limits = acceptance_thresholds(restick and not refined,
+                                   backward_rtol=get("verify.refined_backward_rtol")
                                    if refined else None)
     response = friction_response(plant.sys, time, inputs, manoeuvre.friction
                                  if manoeuvre.friction is not None else None,

@@ -160,3 +160,20 @@ pd.DataFrame(rows)
 # issue reported reversing to save about 14 % at 2.1 N with a sampled LP of its
 # own; measured here, the exact reversing optimum is 1.3 % below the forward design
 # at N = 100 and 0.24 % below it on the same grid (89.565 against 89.784 ms).
+
+# %% [markdown]
+# ## The nonlinear-programming peer
+#
+# CasADi + IPOPT on the same motor (`benchmarks/bench_motor_casadi.py`, results in
+# `benchmarks/results/motor_casadi_2026-12-17.txt`): `N` piecewise-constant
+# voltages, free `t_f`, RK4 multiple shooting, and the Coulomb friction smoothed to
+# `-F_R tanh(v1 / delta)`, since an NLP cannot take the sign.  With `delta` = 1e-2
+# or 1e-3 m/s IPOPT converges in 2-8 s, from a naive start or from ctrlfric's
+# design, to 89.61-89.62 ms at N = 40 and 88.64-88.69 ms at N = 100; the smoothed
+# model has no stiction (the body creeps from the first instant), so those inputs
+# miss the target by 8e-4 to 3e-3 `L` in the stick-slip simulation.  With
+# `delta` = 1e-4, closer to the friction model, IPOPT stops at its 3000 iterations
+# (95 s) without converging.  The exact refinement gives 88.610 ms in about a
+# second and meets the target to round-off; the sampled search on 40 intervals,
+# which keeps the body's mode constant on each interval, finds only the forward
+# 92.16 ms there, where IPOPT's reversing input shows a faster sampled schedule exists.
