@@ -121,6 +121,8 @@ def test_refine_refuses_what_it_cannot_refine():
     res = cf.design_motion(cf.mass_spring_chain([1.0], []), [1.0, 0.0], umax=1, num_samples=20)
     with pytest.raises(cf.CtrlfricError, match="method='auto' or 'shooting'"):
         cf.refine(res, method="newton")
+    out = cf.refine(res, max_seconds=1e-9)
+    assert not out.success and out.stopped == "budget" and "budget" in out.message
     res.success = False
     out = cf.refine(res)
     assert not out.success and out.stopped == "refused"
