@@ -24,21 +24,13 @@ import sys
 import time
 
 import casadi
-import control as ct
 import numpy as np
+from bench_motion import motor_plant
 
 import ctrlfric as cf
 
 #: RK4 steps an interval
 STEPS = 4
-
-
-def motor():
-    m1, m2, k, KF, KS, L, R = 1.03, 0.56, 2400.0, 12.0, 12.0, 2e-3, 2.0
-    A = np.array([[0, 1, 0, 0, 0], [-k / m1, 0, k / m1, 0, KF / m1], [0, 0, 0, 1, 0],
-                  [k / m2, 0, -k / m2, 0, 0], [0, -KS / L, 0, 0, -R / L]])
-    B = np.array([[0, 0], [0, 1 / m1], [0, 0], [0, 0], [1 / L, 0]])
-    return ct.ss(A, B, np.eye(5), 0, states=["x1", "v1", "x2", "v2", "I"], inputs=["U", "Ff"])
 
 
 def ipopt_minimum_time(sys_, xf, umax, fr, N, guess_tf, guess_u, guess_x, delta):
@@ -89,7 +81,7 @@ def main():
     parser.add_argument("--delta", type=float, nargs="+", default=[1e-2, 1e-3, 1e-4])
     parser.add_argument("--out", default=None)
     args = parser.parse_args()
-    sys_ = motor()
+    sys_ = motor_plant()
     xf = np.array([0.01, 0, 0.01, 0, 0])
     friction = cf.Friction(2.1, 2.1, velocity="v1", input="Ff")
     lines = [f"# {time.strftime('%Y-%m-%d %H:%M')}, {platform.node()} "

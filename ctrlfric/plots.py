@@ -387,6 +387,23 @@ def energy_sweep_plot(sweeps, parameter="k", labels=None, ax=None):
     return _result(fig, axes, np.array([[legend]]))
 
 
+def _mark_motion(ax, plant, stuck_intervals, reversal_times):
+    """The velocity panel's stuck intervals shaded, reversals marked, and its label."""
+    for start, end in stuck_intervals:
+        ax.axvspan(start, end, color="0.85", zorder=0)
+    for tr in reversal_times:
+        ax.axvline(tr, color="C3", lw=0.8, ls=":")
+    ax.set_ylabel(f"velocity {plant.velocity_name}")
+
+
+def _side_legends(top, bottom):
+    """Legends beside the two panels of a motion plot, grids, the time axis."""
+    bottom.set_xlabel("time (s)")
+    for a in (top, bottom):
+        a.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
+        a.grid(True, alpha=0.3)
+
+
 def refined_motion_plot(refined, *, title=None, ax=None, figsize=(8.5, 6)):
     """A refined general design: its controls over the sampled ones, and the body's
     velocity in the stick-slip simulation of the refined input.
@@ -426,19 +443,12 @@ def refined_motion_plot(refined, *, title=None, ax=None, figsize=(8.5, 6)):
                     label=f"{plant.velocity_name} (sampled design)")
         bottom.plot(resp.time, plant.velocity(resp.states), "k", lw=1,
                     label="stick-slip simulation")
-        for start, end in refined.stuck_intervals:
-            bottom.axvspan(start, end, color="0.85", zorder=0)
-        for tr in refined.reversal_times:
-            bottom.axvline(tr, color="C3", lw=0.8, ls=":")
-        bottom.set_ylabel(f"velocity {plant.velocity_name}")
+        _mark_motion(bottom, plant, refined.stuck_intervals, refined.reversal_times)
     elif resp is not None:
         for label, y in zip(resp.output_labels, np.atleast_2d(resp.outputs), strict=True):
             bottom.plot(resp.time, y, label=label)
         bottom.set_ylabel("outputs")
-    bottom.set_xlabel("time (s)")
-    for a in (top, bottom):
-        a.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
-        a.grid(True, alpha=0.3)
+    _side_legends(top, bottom)
     if new:
         fig.suptitle(title or f"exact switches: t_f = {refined.tf:.7g} s "
                      f"(sampled {design.tf:.7g} s)")
@@ -488,20 +498,13 @@ def motion_plot(result, *, nonlinear=True, title=None, ax=None, figsize=(8.5, 6)
             resp = result.response
             bottom.plot(resp.time, plant.velocity(resp.states), "k--", lw=1,
                         label="stick-slip simulation")
-        for start, end in result.stuck_intervals:
-            bottom.axvspan(start, end, color="0.85", zorder=0)
-        for tr in result.reversal_times:
-            bottom.axvline(tr, color="C3", lw=0.8, ls=":")
-        bottom.set_ylabel(f"velocity {plant.velocity_name}")
+        _mark_motion(bottom, plant, result.stuck_intervals, result.reversal_times)
     else:
         outputs = np.asarray(plant.sys.C, float) @ result.states
         for label, y in zip(plant.sys.output_labels, outputs, strict=True):
             bottom.plot(t, y, label=label)
         bottom.set_ylabel("outputs")
-    bottom.set_xlabel("time (s)")
-    for a in (top, bottom):
-        a.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
-        a.grid(True, alpha=0.3)
+    _side_legends(top, bottom)
     if new:
         fig.suptitle(title or f"t_f = {result.tf:.5g} s, N = {result.num_samples}, "
                      f"{result.method}")

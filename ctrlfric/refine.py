@@ -53,7 +53,7 @@ from ._lp.budget import Budget, OutOfTime
 from .config import get
 from .exceptions import CtrlfricError
 from .io.export import with_units
-from .io.protocol import Result
+from .io.protocol import FieldsResult
 from .levels import level_pieces
 from .motion_result import MotionDesign
 from .plots import refined_plot
@@ -70,7 +70,7 @@ REFINED_UNITS = {"seconds": "s", "switch_times": "s", "tf": "s",
                  "residual": "1 (relative to L and L / tf)", "residual_energy": "J"}
 
 
-class RefinedDesign(Result):
+class RefinedDesign(FieldsResult):
     """Result of :func:`refine`.
 
     Attributes
@@ -141,15 +141,6 @@ class RefinedDesign(Result):
               "optimality", "strategy", "pulses", "tf", "switch_times", "residual",
               "model_residual", "residual_energy", "min_frictional_velocity",
               "backward_travel", "iterations", "response", "verification", "design")
-
-    def __init__(self, **fields):
-        missing = set(self.FIELDS) - set(fields)
-        unknown = set(fields) - set(self.FIELDS)
-        if missing or unknown:
-            raise TypeError(f"RefinedDesign needs exactly {self.FIELDS}; missing "
-                            f"{sorted(missing)}, unknown {sorted(unknown)}")
-        for name in self.FIELDS:
-            setattr(self, name, fields[name])
 
     def plot(self, ax=None):
         """The refined over the sampled input (:func:`ctrlfric.plots.refined_plot`)."""

@@ -53,7 +53,7 @@ from scipy.optimize import least_squares, minimize
 from ._lp.budget import Budget, OutOfTime
 from .config import get
 from .io.export import with_units
-from .io.protocol import Result
+from .io.protocol import FieldsResult
 from .levels import level_pieces
 from .model.schedule import FORWARD, STUCK
 from .plots import refined_motion_plot
@@ -77,7 +77,7 @@ SLIVER_RTOL = 1e-3
 DIFF_STEP = 1e-8
 
 
-class RefinedMotion(Result):
+class RefinedMotion(FieldsResult):
     """The result of :func:`refine_motion`.
 
     Attributes
@@ -136,15 +136,6 @@ class RefinedMotion(Result):
               "model_residual", "residual", "iterations", "seconds", "verification",
               "response", "design")
     title = "ctrlfric refined motion"
-
-    def __init__(self, **fields):
-        missing = set(self.FIELDS) - set(fields)
-        unknown = set(fields) - set(self.FIELDS)
-        if missing or unknown:
-            raise TypeError(f"RefinedMotion needs exactly {self.FIELDS}; missing "
-                            f"{sorted(missing)}, unknown {sorted(unknown)}")
-        for name in self.FIELDS:
-            setattr(self, name, fields[name])
 
     @property
     def control_labels(self):
@@ -283,8 +274,9 @@ class _Shooting:
     def travel_against(self, d):
         return _travel_against(self.man, self.simulate(d).states)
 
-    def jacobian(self, d):
-        r0 = self.residual(d)
+    def jacobian(self, d, r0=None):
+        """Forward differences of :meth:`residual` (``r0``: its value at ``d``, if known)."""
+        r0 = self.residual(d) if r0 is None else r0
         J = np.empty((r0.size, d.size))
         for i in range(d.size):
             h = DIFF_STEP * max(np.sum(d), 1e-300)
@@ -317,7 +309,8 @@ def _minimum_time(eqs, d, max_iter):
         key = x.tobytes()
         if key not in last:
             last.clear()
-            last[key] = (eqs.residual(x), eqs.jacobian(x))
+            r = eqs.residual(x)
+            last[key] = (r, eqs.jacobian(x, r))
         return last[key]
 
     tf0 = float(np.sum(d))

@@ -19,7 +19,7 @@ import numpy as np
 
 from .export import Tabular, html_table
 
-__all__ = ["Result", "StudyResult"]
+__all__ = ["Result", "FieldsResult", "StudyResult"]
 
 
 def _text(value):
@@ -108,3 +108,27 @@ class StudyResult(Result):
 
     #: in a notebook: the study's table
     _repr_html_ = Tabular._repr_html_
+
+
+class FieldsResult(Result):
+    """A :class:`Result` built from exactly the attributes named in ``FIELDS`` (keyword
+    arguments; a missing or unknown one is a ``TypeError`` naming both lists).
+
+    Examples
+    --------
+    >>> class Pair(FieldsResult):
+    ...     FIELDS = ("success", "message")
+    >>> Pair(success=True, message="ok").message
+    'ok'
+    """
+
+    FIELDS = ()
+
+    def __init__(self, **fields):
+        missing = set(self.FIELDS) - set(fields)
+        unknown = set(fields) - set(self.FIELDS)
+        if missing or unknown:
+            raise TypeError(f"{type(self).__name__} needs exactly {self.FIELDS}; missing "
+                            f"{sorted(missing)}, unknown {sorted(unknown)}")
+        for name in self.FIELDS:
+            setattr(self, name, fields[name])
