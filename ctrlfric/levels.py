@@ -25,6 +25,14 @@ def level_pieces(u, dt, levels, span):
     -------
     levels, durations : ndarray
         One entry a piece, in order (neighbours may repeat a level).
+
+    Examples
+    --------
+    A bang-bang input whose switch falls a quarter into the middle sample:
+
+    >>> levels, widths = level_pieces([1, 1, 0.5, -1], 0.1, [-1, 1], 1.0)
+    >>> levels.tolist(), [round(float(w), 3) for w in widths]
+    ([1.0, 1.0, 1.0, -1.0, -1.0], [0.1, 0.1, 0.075, 0.025, 0.1])
     """
     u = np.asarray(u, float)
     levels = np.array(sorted(set(float(a) for a in levels)))

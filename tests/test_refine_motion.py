@@ -1,6 +1,7 @@
 """Exact switch and reversal times of general designs (ctrlfric.refine_motion), against
 closed forms, the published voice-coil motor solution and the tests' own simulation."""
 
+import copy
 from types import SimpleNamespace
 
 import control as ct
@@ -105,6 +106,18 @@ def test_the_refined_verification_fails_perturbed_durations():
     assert _verified(res, ref.segment_inputs, d, fields).success
     bad = _verified(res, ref.segment_inputs, d * [1 + 1e-4, 1.0], fields)
     assert not bad.success and "stick-slip final state" in bad.message
+    # braking for half as long again pushes the forward design's body backwards
+    back = _verified(res, ref.segment_inputs, d * [1.0, 1.5], fields)
+    assert not back.success and "reverses the body" in back.message
+    assert back.reversal_times  # the simulation's reversal event
+    # a final time above the sampled design's is no minimum of the structure ...
+    assert "lies above the sampled" in _verified(res, ref.segment_inputs, d * 1.01,
+                                                  fields).message
+    # ... and one further below it than the sampling gap is no refinement of it
+    longer = copy.copy(res)
+    longer.tf = 2 * res.tf
+    assert "more than the sampling gap" in _verified(longer, ref.segment_inputs, d,
+                                                      fields).message
 
 
 def test_the_structure_splits_a_switch_sample_by_its_impulse():
