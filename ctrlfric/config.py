@@ -37,6 +37,9 @@ _BUILTIN = {
     "design.solver_tol": 1e-10,  # absolute tolerance on scaled LP rows (search LPs)
     "design.exact_solver_tol": 1e-12,  # the same for the LP that gives the design
     "design.coarse_samples": 48,  # samples of the coarse pre-search
+    # doublings of num_samples where a frictional design misses its stick-slip verification
+    # (design_rest_to_rest; 0: none)
+    "design.resample": 2,
     "design.max_lp_solves": 200,
     "design.max_seconds": 60.0,  # no LP is started after this wall time (SolverError)
     "design.max_lp_bytes": 4 * 2**30,  # refuse LPs whose estimated solver memory is larger

@@ -10,7 +10,8 @@ search with intersample cuts (:mod:`ctrlfric._lp.search`,
 """
 
 import time as _time
-from dataclasses import dataclass
+import warnings
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -100,8 +101,19 @@ def _engine(lp, manoeuvre, settings, started):
                        time_scale=manoeuvre.time_scale, rtol=settings.tf_rtol,
                        stuck_tolerance=_stuck_tolerance(manoeuvre),
                        tf_max=TF_MAX_FACTOR * manoeuvre.time_scale,
-                       coarse_samples=get("design.coarse_samples"))
+                       coarse_samples=coarse_samples(lp))
     return policy, search
+
+
+#: the coarse grid has at least this many samples per state of the LP: fewer inputs than
+#: final conditions reach no target at any t_f (a 30-mass chain's 60 states on 48 samples)
+COARSE_SAMPLES_PER_STATE = 3
+
+
+def coarse_samples(lp):
+    """``N`` of the search's coarse grid: ``design.coarse_samples``, or more for a plant
+    of many states (``COARSE_SAMPLES_PER_STATE`` per state)."""
+    return max(int(get("design.coarse_samples")), COARSE_SAMPLES_PER_STATE * lp.plant.nstates)
 
 
 def _sampling_hint(plant, tf, N):
@@ -159,7 +171,13 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
         Positive-pulse design: inputs only in the direction of motion,
         ``0 <= u <= umax`` (Eq. 16).
     num_samples : int, optional
-        ``N``; default ``config.defaults['design.num_samples']`` (400).
+        ``N``; default ``config.defaults['design.num_samples']`` (400).  A
+        frictional design that misses its verification (the body creeping
+        backwards between samples, a stuck phase or a mode the grid resolves
+        coarsely) is designed again at ``2 N`` and ``4 N``
+        (``config.defaults['design.resample']`` doublings, 0 for none) within
+        the call's time limit; ``resampled_from`` of the result lists the
+        counts that missed.
     solver : {'auto', 'clarabel', 'highs'}, optional
         LP backend.  ``'auto'`` (the default) solves the LPs in the paper's
         condensed form (in blocks of about ``sqrt(N)`` samples, the sample
@@ -319,13 +337,18 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
                           friction=friction, positive=positive)
     settings = _Settings.read(num_samples, tf_rtol, velocity_epsilon, breakaway_margin,
                               solver, max_lp_solves)
-    augmentation, lp, user, callables = _problem(manoeuvre, settings, desensitize, robust,
-                                                 sensitivity_order, eliminate_rigid_body,
-                                                 constraints)
-    policy, cut_search = _engine(lp, manoeuvre, settings, started)
-    search = _search(cut_search, manoeuvre, callables)
-    return _result(manoeuvre, augmentation, policy, search, settings, started,
-                   cut_search.rounds, user + callables, "time")
+
+    def design_at(N):
+        at = replace(settings, num_samples=N)
+        augmentation, lp, user, callables = _problem(manoeuvre, at, desensitize, robust,
+                                                     sensitivity_order, eliminate_rigid_body,
+                                                     constraints)
+        policy, cut_search = _engine(lp, manoeuvre, at, started)
+        search = _search(cut_search, manoeuvre, callables)
+        return _result(manoeuvre, augmentation, policy, search, at, started,
+                       cut_search.rounds, user + callables, "time")
+
+    return _resampled(design_at, manoeuvre, settings.num_samples)
 
 
 @with_design_threads
@@ -423,6 +446,53 @@ def design_fixed_time(sys, final_state=None, tf=None, initial_state=0, *, umax, 
     _sampling_check(manoeuvre.plant, tf, N)
     return _result(manoeuvre, augmentation, policy, search, settings, started, rounds,
                    user + callables, objective, solver=f"cvxpy:{solver or 'CLARABEL'}")
+
+
+def _resampled(design_at, manoeuvre, N):
+    """The design at ``N`` samples, designed again at ``2 N``, ``4 N`` ... (up to
+    ``design.resample`` doublings) while a frictional design misses its verification.
+
+    The stick-slip model and the sampled LP differ between the samples: a body
+    that creeps backwards by 1e-8 L between two samples, a stuck phase whose
+    spring force the grid resolves coarsely, a mode the sample interval spans.
+    A finer grid resolves them.  The first verified design is returned; where
+    none is, the last one (``success`` False).  ``resampled_from`` of the
+    result lists the sample counts tried before its own; the warnings are
+    those of the design returned.  A redesign that fails (its LP too large,
+    the time limit of the whole call passed) ends the doublings.
+    """
+    tried, result = [], None
+    for _ in range(int(get("design.resample")) + 1):
+        refusal = None
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            try:
+                attempt = design_at(N)
+            except CtrlfricError as err:
+                refusal = err
+        if refusal is not None:
+            if result is None:  # the requested grid's own refusal, with its warnings
+                _warn_again(caught)
+                raise refusal
+            break
+        result, kept = attempt, caught
+        if result.success or manoeuvre.friction is None:
+            break
+        tried.append(N)
+        N *= 2
+    result.resampled_from = tuple(n for n in tried if n != result.num_samples)
+    if result.resampled_from:
+        result.message += (f" (designed at N = {result.num_samples}; N = "
+                           f"{', '.join(map(str, result.resampled_from))} missed the "
+                           "verification)")
+    _warn_again(kept)
+    return result
+
+
+def _warn_again(caught):
+    """Issue the recorded warnings ``caught`` again, at the user's call (each once)."""
+    for message, category in dict.fromkeys((str(w.message), w.category) for w in caught):
+        warn_caller(message, category)
 
 
 def _refuse_for_general(**options):

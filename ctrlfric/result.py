@@ -82,6 +82,11 @@ class DesignResult(Result):
         Interior switch times of :attr:`pulses`.
     lp_solves : int
         LPs solved (search, cut rounds and the exact LP).
+    resampled_from : tuple of int
+        Sample counts tried before ``num_samples``, whose designs missed the
+        verification (a frictional design is designed again at twice ``N``, up
+        to ``config.defaults['design.resample']`` times); empty when the
+        requested ``N`` served.
     tf_lower : float
         Largest final time shown infeasible: the sampled minimum lies in
         ``[tf_lower, tf]``.
@@ -166,6 +171,9 @@ class DesignResult(Result):
         self.velocity_epsilon = velocity_epsilon
         self.constraints = list(constraints)
         self.objective = objective
+        #: sample counts whose designs missed the verification before this one
+        #: (:func:`~ctrlfric.design_rest_to_rest` doubles ``N``, ``design.resample``)
+        self.resampled_from = ()
         self.pulses = PulseSequence.from_samples(self.time, inputs_equivalent, self.umin,
                                                  self.umax, stops=arriving)
         self.switch_times = self.pulses.switch_times

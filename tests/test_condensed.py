@@ -171,7 +171,9 @@ def test_numerical_failure_hands_the_grid_over_for_good(monkeypatch, failure):
     # on an ill-conditioned grid (a speed limit of relative degree 3 held at every sample of
     # N = 1600) HiGHS stopped with status 'Unknown' after 0.5 s at every t_f of the search,
     # or its vertex, solved again, left the input bounds: the grid goes to the banded LP
-    # at the first failure, not at every solve.  The failures are forced here
+    # at the second failure (the first LPs of a high-order plant's search, far below its
+    # minimum time, fail where the later ones hold), not at every solve.  The failures are
+    # forced here
     if failure == "iteration limit":
         monkeypatch.setattr(simplex, "ITERATION_LIMIT", 0.01)  # a few pivots
     else:
@@ -181,9 +183,12 @@ def test_numerical_failure_hands_the_grid_over_for_good(monkeypatch, failure):
     monkeypatch.setattr(simplex, "_load", lambda *a: loads.append(1) or load(*a))
     lp = _paper_lp(0.01, True, "auto")
     sol = lp.solve(0.2291, 400, exact=True)
-    assert sol.backend == "clarabel" and 400 in simplex.state_of(lp).banded and len(loads) == 1
+    state = simplex.state_of(lp)
+    assert sol.backend == "clarabel" and 400 not in state.banded and len(loads) == 1
+    second = lp.solve(0.2291, 400, exact=True)
+    assert second.backend == "clarabel" and 400 in state.banded and len(loads) == 2
     again = lp.solve(0.2292, 400, derivative=True)
-    assert again.backend == "clarabel" and len(loads) == 1  # HiGHS not tried again
+    assert again.backend == "clarabel" and len(loads) == 2  # HiGHS not tried again
     ref = _paper_lp(0.01, True, "clarabel").solve(0.2291, 400, exact=True)
     np.testing.assert_allclose(sol.inputs, ref.inputs, atol=1e-6 * 500)
 

@@ -75,15 +75,22 @@ def test_backward_sliding_design_is_not_a_success():
     # misses (a light body held by a constant input) is reported, never called verified
     sys = cf.mass_spring_chain([0.884692, 9.795128, 36.869167], [458691.278, 276423.268])
     d = 1.2774706703043447e-4
-    with pytest.warns(cf.VerificationWarning):
-        res = cf.design_rest_to_rest(sys, cf.rigid_translation(sys, d), umax=28.4992,
-                                     friction=cf.Friction(2.970173, 2.935457), num_samples=100)
+    kw = dict(umax=28.4992, friction=cf.Friction(2.970173, 2.935457), num_samples=100)
+    with cf.config.use(**{"design.resample": 0}), pytest.warns(cf.VerificationWarning):
+        res = cf.design_rest_to_rest(sys, cf.rigid_translation(sys, d), **kw)
     sim = cf.simulate_friction(res.sys, res.time, res.inputs_equivalent, res.friction,
                                method="ivp")
     error = np.max(np.abs(sim.final_state[:3] - d)) / d
     # the independent simulator agrees with the verdict: beyond the stated 1e-3 L
     assert res.success is False and error > 1e-3
     assert res.verification.nonlinear_backward_travel <= 1e-9
+    # designed again at N = 200 (the default doublings), the stuck body's model error is
+    # within the stated 1e-3 L, on the independent simulator too
+    finer = cf.design_rest_to_rest(sys, cf.rigid_translation(sys, d), **kw)
+    assert finer.success and finer.num_samples == 200 and finer.resampled_from == (100,)
+    sim = cf.simulate_friction(finer.sys, finer.time, finer.inputs_equivalent,
+                               finer.friction, method="ivp")
+    assert np.max(np.abs(sim.final_state[:3] - d)) / d <= 1e-3
 
 
 def test_touching_stick_design_is_verified_on_the_ivp_simulator():

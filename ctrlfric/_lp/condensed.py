@@ -37,15 +37,25 @@ __all__ = ["CondensedLP", "block_length"]
 
 
 
-def block_length(N):
-    """Samples per block of the condensed form: about ``sqrt(N)``, at least 8.
+def block_length(N, nstates=0):
+    """Samples per block of the condensed form: about ``sqrt(N)``, at least 8 and at
+    least the number of states.
+
+    A block of ``K`` samples costs ``n`` knot columns and ``n`` continuity rows of
+    ``K + n`` entries, and each sample row in play has ``K + n`` entries: with ``r``
+    rows in play (up to ``N``, a stuck phase's velocity floor) the LP holds about
+    ``(N / K) n (K + n) + r (K + n)`` entries, least near ``K = n`` when many
+    rows are in play and towards ``K = N`` when few are.  ``sqrt(N)`` served the
+    paper's plants (``n <= 6``); a chain of 30 masses (60 states) at ``N = 400``
+    with ``K = 20`` had three times more knot columns than inputs, and HiGHS
+    ran into its iteration limit.
 
     Examples
     --------
-    >>> block_length(48), block_length(400), block_length(1600)
-    (8, 20, 40)
+    >>> block_length(48), block_length(400), block_length(1600), block_length(400, 60)
+    (8, 20, 40, 60)
     """
-    return int(min(N, max(8, round(np.sqrt(N)))))
+    return int(min(N, max(8, round(np.sqrt(N)), nstates)))
 
 
 class _Model:
@@ -166,13 +176,17 @@ class CondensedLP:
     def __init__(self, lp):
         self.lp = lp
         self.n = lp.plant.nstates
+        mix = lp.final_mix
+        #: the knots' coordinates: ``q = W z`` in the plant's modes where the final
+        #: conditions are (:mod:`ctrlfric._lp.modal`), and ``W^-1``; None: ``q = z``
+        self.knot_basis = None if mix is None else (mix, np.linalg.inv(mix))
         #: the kinds of sample rows (:func:`ctrlfric._lp.rows.sample_rows`)
         self.catalogue = sample_rows(lp)
 
     # ------------------------------------------------------------------
     def layout(self, N):
         """``(K, blocks, alpha column, sigma column, columns)`` of grid ``N``."""
-        K = block_length(N)
+        K = block_length(N, self.n)
         blocks = -(-N // K)
         alpha = N + (blocks - 1) * self.n
         return K, blocks, alpha, alpha + 1, alpha + 2
@@ -201,6 +215,8 @@ class CondensedLP:
         first = b == 0
         const[first] += SA[first] @ model.z0
         knot = np.flatnonzero(~first)
+        if self.knot_basis is not None:  # the knot variables are q = W z
+            SA[knot] = SA[knot] @ self.knot_basis[1]
         rows = [np.repeat(knot, n)]
         cols = [(N + (b[knot] - 1)[:, None] * n + np.arange(n)).ravel()]
         vals = [SA[knot].ravel()]
@@ -231,7 +247,7 @@ class CondensedLP:
         used = self._final_rows(model, N) if used is None else used
         final = final_conditions(lp, used)
         m, box = final.states.size, final.box
-        r, c, v, const = self._state_rows(model, N, eye[final.states], np.full(m, N))
+        r, c, v, const = self._state_rows(model, N, final.coef, np.full(m, N))
         for sign in (1.0, -1.0):  # e - sigma <= box and e + sigma >= -box
             rows.add(np.r_[r, np.arange(m), np.arange(m)], np.r_[c, np.full(m, ia),
                                                                  np.full(m, isg)],
@@ -255,7 +271,9 @@ class CondensedLP:
         if nb > 1:
             b = np.repeat(np.arange(nb - 1), self.n)
             state = np.tile(np.arange(self.n), nb - 1)
-            r, c, v, const = self._state_rows(model, N, eye[state], (b + 1) * K, blocks=b)
+            knot_rows = eye if self.knot_basis is None else self.knot_basis[0]
+            r, c, v, const = self._state_rows(model, N, knot_rows[state], (b + 1) * K,
+                                              blocks=b)
             mk = b.size
             rows.add(np.r_[r, np.arange(mk)], np.r_[c, N + b * self.n + state],
                      np.r_[v, -np.ones(mk)], const, 0.0, 0.0)
@@ -358,7 +376,10 @@ class CondensedLP:
         n = self.n
         moved = _Model(lp, tf + step, N, K)
         w = x[:N]
-        starts = np.vstack([model.z0, x[N:ia].reshape(nb - 1, n)])
+        knots = x[N:ia].reshape(nb - 1, n)
+        if self.knot_basis is not None:
+            knots = knots @ self.knot_basis[1].T
+        starts = np.vstack([model.z0, knots])
         Z0, Z1 = model.block_states(w, starts), moved.block_states(w, starts)
 
         def change(k, coef):  # of coef . z_k, the states at samples k from their knots
@@ -369,10 +390,12 @@ class CondensedLP:
         for i, key in enumerate(row_keys):
             where.setdefault(key[0], []).append(i)
         out = np.zeros(len(row_keys))
+        final = None
         for sign in ("final+", "final-"):  # z_N's fixed states: alpha and sigma are fixed
             if sign in where:
-                q = lp.fixed_final[[row_keys[i][1] for i in where[sign]]]
-                out[where[sign]] = change(np.full(q.size, N), np.eye(n)[q])
+                used = [row_keys[i][1] for i in where[sign]]
+                final = final or final_conditions(lp, used)
+                out[where[sign]] = change(np.full(len(used), N), final.coef)
         if "cut" in where:  # every cut the LP has now, by key, at both times
             k, s0, g0, bound0, names = lp.cut_terms(tf, N, keys=True)
             _, s1, g1, bound1 = lp.cut_terms(tf + step, N)
@@ -386,7 +409,10 @@ class CondensedLP:
                                  - (bound1[j] - bound0[j]))  # (the bias f_c moves it)
         if "knot" in where:  # continuity: the next knot as reached over its block
             b, state = np.array([row_keys[i][1:] for i in where["knot"]]).T
-            out[where["knot"]] = Z1[b, K, state] - Z0[b, K, state]
+            moved_by = Z1[b, K] - Z0[b, K]
+            out[where["knot"]] = (moved_by[np.arange(b.size), state] if self.knot_basis is None
+                                  else np.einsum("ij,ij->i", self.knot_basis[0][state],
+                                                 moved_by))
         if "sample" in where:
             samples, coef, _, _ = self._sample_table([row_keys[i][1:] for i in where["sample"]])
             out[where["sample"]] = change(samples, coef)

@@ -20,7 +20,7 @@ Every rule of that kind lives here:
 """
 
 from .backends import BANDED, dual_simplex, highs
-from .outcome import DEFERRED, FAILED, INFEASIBLE
+from .outcome import DEFERRED, FAILED, INFEASIBLE, SolveOutcome
 
 __all__ = ["SolvePolicy", "attempt", "RESOLVE_ABOVE"]
 
@@ -34,7 +34,8 @@ RESOLVE_ABOVE = 5e-7
 VERTEX_RISES = (0.0, 1e-6, 1e-5, 1e-4, 1e-3)
 
 
-def attempt(lp, tf, N, *, exact=False, derivative=False, solver=None, time_limit=None):
+def attempt(lp, tf, N, *, exact=False, derivative=False, solver=None, time_limit=None,
+            banded=True):
     """One LP at ``tf``: ``solver='auto'``'s choice of form and backend, or the named one.
 
     Parameters
@@ -48,6 +49,10 @@ def attempt(lp, tf, N, *, exact=False, derivative=False, solver=None, time_limit
         ``'auto'``, ``'clarabel'`` or ``'highs'`` (default: the LP's own).
     time_limit : float, optional
         Seconds HiGHS may take.
+    banded : bool, optional
+        False: where ``'auto'``'s condensed LP defers, the outcome is a failure
+        instead of a banded solve (the search's coarse grids, whose answer is only
+        an estimate: a banded LP there cost more than the whole design).
 
     Returns
     -------
@@ -73,6 +78,8 @@ def attempt(lp, tf, N, *, exact=False, derivative=False, solver=None, time_limit
         out = dual_simplex.solve(lp, tf, N, **kw)
         if out.status != DEFERRED:
             return out
+        if not banded:
+            return SolveOutcome(FAILED, float(tf), backend=out.backend, message=out.message)
         solver = "clarabel"  # too many rows in play, or the simplex failed: banded
     return BANDED[solver].solve(lp, tf, N, **kw)
 
@@ -91,15 +98,19 @@ class SolvePolicy:
     def __init__(self, lp, budget):
         self.lp, self.budget = lp, budget
 
-    def _attempt(self, tf, N, exact, solver=None):
+    def _attempt(self, tf, N, exact, solver=None, banded=True):
         self.budget.spend()
         return attempt(self.lp, tf, N, exact=exact, derivative=not exact, solver=solver,
-                       time_limit=self.budget.time_limit())
+                       time_limit=self.budget.time_limit(), banded=banded)
 
-    def reach(self, tf, N):
+    def reach(self, tf, N, estimate=False):
         """The reach LP at ``tf`` with ``dphi/dt_f``: solved, infeasible (the velocity
-        cannot be kept positive) or failed, after the HiGHS fallback."""
-        out = self._attempt(tf, N, exact=False)
+        cannot be kept positive) or failed, after the HiGHS fallback.  ``estimate``: an
+        LP of a grid that only estimates the root, which fails where ``solver='auto'``'s
+        condensed LP defers (no banded solve, no fallback)."""
+        out = self._attempt(tf, N, exact=False, banded=not estimate)
+        if estimate and self.lp.solver == "auto":
+            return out
         if out.status == FAILED and self.lp.solver != highs.NAME:
             out = self._attempt(tf, N, exact=False, solver=highs.NAME)
         return out

@@ -86,10 +86,18 @@ class SlewRows:
 @dataclass(frozen=True)
 class FinalConditions:
     """The elastic final rows of the kept conditions ``used`` (positions in
-    ``fixed_final``): ``|z_N[states] - z0 - alpha delta| <= sigma + box``."""
+    ``fixed_final``): ``|coef . z_N - z0 - alpha delta| <= sigma + box``.
+
+    ``coef`` is ``mix`` times the unit rows of ``states``, and ``z0`` and
+    ``delta`` are mixed alike: the conditions in the plant's modes where the
+    LP has a :attr:`~ctrlfric._lp.sampled.RestToRestLP.final_mix`
+    (:mod:`ctrlfric._lp.modal`), one per state (``mix`` None) otherwise.
+    """
 
     used: np.ndarray
     states: np.ndarray
+    coef: np.ndarray
+    mix: np.ndarray | None
     z0: np.ndarray
     delta: np.ndarray
     box: np.ndarray
@@ -157,8 +165,14 @@ def final_conditions(lp, used):
     D = lp.state_scale
     z0, zf = lp.x0 / D, lp.xf / D
     states = lp.fixed_final[used]
-    return FinalConditions(used=used, states=states, z0=z0[states],
-                           delta=(zf - z0)[states], box=lp.final_box[used])
+    mix = lp.final_mix if used.size == lp.fixed_final.size else None
+    unit = np.eye(D.size)[states]
+    start, delta = z0[states], (zf - z0)[states]
+    box = lp.final_box[used]
+    if mix is not None:
+        unit, start, delta = mix @ unit, mix @ start, mix @ delta
+    return FinalConditions(used=used, states=states, coef=unit, mix=mix, z0=start,
+                           delta=delta, box=box)
 
 
 def reach_derivative(duals, row_change, tf):

@@ -64,6 +64,7 @@ from .backends.standard_form import SolverCache
 from .banded import BandedForm
 from .condensed import CondensedLP
 from .cuts import CutSet
+from .modal import modal_rows
 from .outcome import INFEASIBLE, SOLVED, SolveOutcome
 from .policy import attempt
 from .problem import SampledProblem
@@ -171,6 +172,7 @@ class RestToRestLP:
         self._states = {}
         self._steps = {}
         self._cut_terms = {}
+        self._final_mix = False  # not computed yet (None: the conditions stay per state)
         self.intersample = IntersampleGrid(plant.A, plant.B, plant.velocity_index)
         self.bound_grids = [IntersampleGrid(plant.A, plant.B, row=c)
                             for c, _, _ in problem.state_bounds]
@@ -179,6 +181,23 @@ class RestToRestLP:
         #: between samples that a relaxation passes as rows of the same solve (exact
         #: LPs, and reach LPs with a value within ``band`` of 1); None: never
         self.inline_bound_cuts = None
+
+    @property
+    def final_mix(self):
+        """The mix of the final conditions in the plant's modes
+        (:func:`ctrlfric._lp.modal.modal_rows`), or None where they stay one per scaled
+        state: a condition left free, a tolerance box, or a condition that may be
+        dropped as implied (the banded form's condensed states) keep them per state."""
+        if self._final_mix is False:
+            mix = None
+            nx = self.plant.nstates
+            if (self.fixed_final.size == nx and not self.final_box.any()
+                    and not self.implied_candidates.any()):
+                D = self.state_scale
+                mix = modal_rows(self.plant.A * D[None, :] / D[:, None],
+                                 self.plant.B * self.input_scale / D, self.time_scale)
+            self._final_mix = mix
+        return self._final_mix
 
     def __setattr__(self, name, value):
         if name in _PROBLEM_NAMES or name == "problem":

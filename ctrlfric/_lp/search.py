@@ -64,6 +64,8 @@ LEVEL_STEP_TOL = (1e-3, 1e-5)
 MAX_RETREATS = 6
 #: smallest N that uses an intermediate grid
 INTERMEDIATE_FROM = 1000
+#: doublings of t_f on an estimating grid whose first reach LPs fail
+MAX_FAILED_DOUBLINGS = 3
 #: growth of the step above the last miss while no exact LP has succeeded
 EXACT_GROWTH = 4.0
 
@@ -216,16 +218,17 @@ class Search:
         self.generation = 0
 
     # ---- one LP ---------------------------------------------------------------
-    def _reach(self, tf, N):
+    def _reach(self, tf, N, estimate=False):
         """``(point, outcome)`` of the reach LP at ``tf`` (point None unless solved), with
-        the rows ``on_solution`` adds solved in at once."""
-        out = self.policy.reach(tf, N)
+        the rows ``on_solution`` adds solved in at once (``estimate``: a grid that only
+        estimates the root, :meth:`SolvePolicy.reach`)."""
+        out = self.policy.reach(tf, N, estimate=estimate)
         # cut rows found on this solution (the velocity between samples, say) enter the LP
         # at once: the search goes on with them instead of certifying a minimum first
         while out.solved and self.on_solution is not None and \
                 self.on_solution(out.solution, N):
             self.generation += 1
-            out = self.policy.reach(tf, N)
+            out = self.policy.reach(tf, N, estimate=estimate)
         if not out.solved:
             return None, out
         self.history.append((N, tf, out.solution.phi))
@@ -296,8 +299,17 @@ class Search:
         the root estimate (not certified: the next grid refines it), or None where this
         grid gives none."""
         bracket, previous, x = _Bracket(), None, start
+        failures = 0
         for _ in range(60):
-            p, out = self._reach(x, N)
+            p, out = self._reach(x, N, estimate=True)
+            if p is None and out.status == FAILED and bracket.lo is bracket.hi is None and \
+                    failures < MAX_FAILED_DOUBLINGS and not self.budget.exhausted():
+                # far below the minimum time the reach LP of a high-order plant is nearly
+                # degenerate (a 30-mass chain at 0.43 of its minimum time: HiGHS's solve
+                # error): the estimate goes on from a longer time
+                failures += 1
+                x *= 2.0
+                continue
             if p is None:
                 return self._give_up(out)
             bracket.add(p)
@@ -319,10 +331,18 @@ class Search:
         an exact LP solution, ``hi - lo <= rtol hi``.  Returns ``(lo, hi, solution)``."""
         rtol = self.rtol
         bracket, previous, x = _Bracket(), None, start
-        shrink, retreats = [], 0
+        shrink, retreats, failures = [], 0, 0
         for _ in range(100):
             generation = self.generation
-            p, out = self._reach(x, N)
+            # before the first point, a reach LP the condensed form cannot solve (far below
+            # the minimum time of a high-order plant) is tried again at twice the time
+            # instead of banded (a 50-mass chain's banded LP took a minute)
+            first = bracket.lo is bracket.hi is None and failures < MAX_FAILED_DOUBLINGS
+            p, out = self._reach(x, N, estimate=first)
+            if p is None and out.status == FAILED and first and not self.budget.exhausted():
+                failures += 1
+                x *= 2.0
+                continue
             if p is None and out.status == FAILED:
                 if bracket.lo is None:
                     out.result()

@@ -54,6 +54,8 @@ class SimplexState:
         ``(column status, row status by row key, basic count)`` of the last basis.
     banded : set of int
         Grids handed to the banded form for good.
+    failures : dict
+        Failed solves per grid (:func:`_hand_over`).
     inline_rounds : int
         Rounds of state-bound cuts added within the solves.
     """
@@ -61,6 +63,7 @@ class SimplexState:
     working: dict = field(default_factory=dict)
     bases: dict = field(default_factory=dict)
     banded: set = field(default_factory=set)
+    failures: dict = field(default_factory=dict)
     inline_rounds: int = 0
 
 
@@ -79,6 +82,13 @@ MAX_GENERATION_ROUNDS = 16
 #: simplex pivots per column and row of a loaded LP above which HiGHS stops (and the
 #: grid goes to the banded LP): 1.0 at most on bench_constraints, N = 200 to 1600
 ITERATION_LIMIT = 4
+#: failed solves (iteration limit, a vertex outside the bounds) that hand a grid over
+MAX_GRID_FAILURES = 2
+#: a refined vertex outside its bounds by up to this (scaled) is clipped to them: the
+#: design's states are propagated from the inputs, and its final error is checked (and
+#: the vertex solved again banded where it exceeds ``policy.RESOLVE_ABOVE``); further out,
+#: the basis holds only within HiGHS's tolerance and the grid goes to the banded LP
+CLIP_ABOVE = 1e-7
 
 
 def _seed(state, N):
@@ -90,15 +100,14 @@ def _seed(state, N):
     or touching phase keeps its length in time).  Rows in play there but
     inactive (a limit touched at some other t_f) are left to be generated
     again: on bench_constraints they made the first fine LP up to twice as
-    large.  A coarser grid handed to the banded LP hands this one over too
-    (returns None).
+    large.  A coarser grid handed to the banded LP gives no rows (this grid
+    starts from none: the coarse grid's bases were seen to fail where the fine
+    grid's hold, on a 10-mass chain).
     """
-    coarser = [n for n in set(state.working) | state.banded if n < N]
+    coarser = [n for n in state.working if n < N and n not in state.banded]
     if not coarser:
         return set()
     Nc = max(coarser)
-    if Nc in state.banded:
-        return None
     rows, ratio = state.working[Nc], N / Nc
     basis = state.bases.get(Nc)
     if basis is not None:  # the rows active in its last basis (inactive ones only bloat)
@@ -132,7 +141,7 @@ def solve_form(form, state, tf, N, exact=False, derivative=False, time_limit=Non
     limit = MAX_ROW_FRACTION * (N - 1) * len(form.sample_kinds())
     if N not in state.working:
         seed = _seed(state, N)
-        if seed is None or len(seed) > limit:
+        if len(seed) > limit:
             state.banded.add(N)
             return None
         state.working[N] = seed
@@ -165,13 +174,17 @@ def solve_form(form, state, tf, N, exact=False, derivative=False, time_limit=Non
             # rows) and HiGHS was seen to make it wrongly on an ill-conditioned chain
             # (a six-mass chain the reference LP solves): the banded LP decides
             return None
-        if status != highspy.HighsModelStatus.kOptimal:
-            # numerical failure from scratch, or the iteration limit: this grid's
-            # bases are ill-conditioned (a state bound of relative degree 3 held at
-            # every sample of N = 1600, whose sampled inverse grows by 3.7 a sample:
-            # 0.5 s a failed solve, an exact one ran 49,000 pivots): banded for good
-            state.banded.add(N)
+        if status == highspy.HighsModelStatus.kSolveError:
+            # a numerical failure from scratch: this LP goes to the banded form, the grid
+            # stays (far below the minimum time the reach LP of a 20-mass chain is nearly
+            # degenerate and failed, while the LPs near the minimum solved in 0.1 s)
             return None
+        if status != highspy.HighsModelStatus.kOptimal:
+            # the iteration limit (or another stop): this grid's bases are
+            # ill-conditioned (a state bound of relative degree 3 held at every sample of
+            # N = 1600, whose sampled inverse grows by 3.7 a sample: 0.5 s a failed solve,
+            # an exact one ran 49,000 pivots): banded for good at the second time
+            return _hand_over(state, N)
         cold = False  # rows are added below: a failure after them is retried
         x = np.asarray(h.getSolution().col_value)
         z = model.states(x[:N])
@@ -211,9 +224,8 @@ def solve_form(form, state, tf, N, exact=False, derivative=False, time_limit=Non
     # basis whose vertex leaves the bounds was accepted by HiGHS only within its
     # tolerance (an ill-conditioned chain, 6e-4 seen): the banded LP answers instead
     x = _refine(basis, A, const, lower, upper, x, lb, ub, tol)
-    if x is None:  # so will the bases at the next t_f be: banded for good
-        state.banded.add(N)
-        return None
+    if x is None:  # so will the bases at the next t_f be: banded for good at the second
+        return _hand_over(state, N)
     z = model.states(x[:N])
     dphi = None
     if derivative and not exact:
@@ -221,6 +233,16 @@ def solve_form(form, state, tf, N, exact=False, derivative=False, time_limit=Non
         dphi = reach_derivative(y, lambda step: form.drift(tf, step, N, x, model, row_keys),
                                 tf)
     return "optimal", x[:N], x[ia], x[isg], z, iterations, dphi, checked
+
+
+def _hand_over(state, N):
+    """A failure of the grid's bases: the grid goes to the banded LP at its
+    ``MAX_GRID_FAILURES``-th (the first LPs of a search, far below the minimum time,
+    fail on high-order plants where those near it hold).  Returns None."""
+    state.failures[N] = state.failures.get(N, 0) + 1
+    if state.failures[N] >= MAX_GRID_FAILURES:
+        state.banded.add(N)
+    return None
 
 
 def _keep_basis(state, basis, N, row_keys):
@@ -340,10 +362,14 @@ def _refine(basis, A, const, lower, upper, x, lb, ub, tol):
     refined[cols] += step
     fixed = lb == ub
     refined[fixed] = lb[fixed]
-    if not np.all(np.isfinite(refined)) or np.any(refined < lb - tol) or \
-            np.any(refined > ub + tol):
+    if not np.all(np.isfinite(refined)):
         return None
-    return refined
+    outside = max(float(np.max(lb - refined)), float(np.max(refined - ub)), 0.0)
+    if outside > CLIP_ABOVE:
+        return None
+    # a vertex a hair outside the box (HiGHS's tolerance is relative to its own steps):
+    # the inputs are clipped, and the states are propagated from them in any case
+    return np.clip(refined, lb, ub) if outside > tol else refined
 
 
 def _highs():

@@ -1,0 +1,193 @@
+"""Final conditions in modal coordinates: a well-conditioned basis for high-order plants.
+
+The final conditions of Eqs. (5)-(7) say ``z_N = z_f``: one row per scaled
+state.  On a chain of many masses those rows are nearly dependent as
+functions of the inputs (the response of the positions and velocities to the
+input is a Krylov basis): the matrix of the final state against the inputs
+has condition numbers of 1e7 (10 masses) to 1e9-1e10 (20 masses), and the
+simplex's bases inherit them (a vertex solved again from its basis was seen
+1e-3 outside the input bounds, which sent every grid to the banded
+interior-point LP).  The same conditions written in the plant's modes,
+each mode's row scaled by the largest response of that mode to the input,
+have condition numbers of 5 to 20 on the same chains, at every final time
+and sample count (they are the plant's own coordinates, not tuned to one
+``t_f``).
+
+The rows are real: a complex pair of modes gives the real and the imaginary
+part of its left eigenvector; a cluster of (nearly) repeated eigenvalues (the
+rigid body's double zero, a sensitivity state's copy of its mode) gives a
+basis of its left invariant subspace.  Any invertible mix of the conditions
+is equivalent at ``sigma = 0``.  Every mixed row is scaled so that its
+largest response to the input over the time scale equals the largest
+scaled state's: the slack ``sigma`` is then the miss of each mode relative to
+what the input does to it.  The condensed form keeps its knots in the same
+coordinates (:class:`ctrlfric._lp.condensed.CondensedLP`), so that no row
+over a knot carries the mix's large entries.
+"""
+
+import numpy as np
+import scipy.linalg as sl
+
+__all__ = ["modal_rows"]
+
+#: eigenvalues closer than this (relative to the largest, in units of the time scale)
+#: form one cluster, whose rows span its left invariant subspace
+CLUSTER_RTOL = 1e-5
+#: a mix whose own condition number exceeds this is not used (the identity is)
+MAX_MIX_CONDITION = 1e15
+#: the responses are measured over this many time scales (the minimum times of chains of
+#: 2 to 50 masses lie between 1 and 4 rigid-body times; below the minimum time the
+#: response is ill-conditioned in any coordinates)
+HORIZON = 4.0
+#: a time scale that needs more samples than this to resolve the fastest mode (more than
+#: 650 of its periods over the horizon) gets no mix
+MAX_RESPONSE_SAMPLES = 4096
+#: the mix is used only where it lowers the condition number of the response over the
+#: time scale at least this many times
+MIN_GAIN = 10.0
+#: a mode whose largest response is below this fraction of the largest mode's is scaled
+#: as if it were this large: its row's constants (the target's and the start's parts in
+#: that mode) are differences of numbers 1/WEAKEST_MODE times larger, so their rounding
+#: is 1e-16 / WEAKEST_MODE (a 30-mass chain's weakest mode is 1e-12 of its strongest: at
+#: full scale the exact LP's slack came out anywhere from 3e-4 to 3e-3 at one t_f)
+WEAKEST_MODE = 1e-6
+#: samples (at least; twice the states, or two per radian of the fastest mode, where
+#: more) of the input's response over the time scale that set each row's scale and
+#: measure the conditioning
+RESPONSE_SAMPLES = 64
+
+
+def _clusters(lam):
+    """Index groups of eigenvalues within ``CLUSTER_RTOL`` (single linkage)."""
+    n = lam.size
+    tol = CLUSTER_RTOL * max(1.0, float(np.max(np.abs(lam))))
+    parent = list(range(n))
+
+    def root(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    close = np.abs(lam[:, None] - lam[None, :]) <= tol
+    for i, j in zip(*np.nonzero(np.triu(close, 1)), strict=True):
+        parent[root(i)] = root(j)
+    groups = {}
+    for i in range(n):
+        groups.setdefault(root(i), []).append(i)
+    return list(groups.values())
+
+
+def _mirror(lam, group):
+    """The indices of the conjugates of the eigenvalues ``group``."""
+    return sorted(int(np.argmin(np.abs(lam - np.conj(lam[i])))) for i in group)
+
+
+def _self_conjugate(lam, group):
+    """The cluster holds the conjugate of each of its eigenvalues (a real cluster)."""
+    return _mirror(lam, group) == sorted(group)
+
+
+def _left_basis(A, lam, left, group):
+    """Rows spanning the left invariant subspace of the eigenvalues ``group`` (complex)."""
+    if len(group) == 1:
+        return left[:, group].T
+    mu = lam[group].mean()
+    if _self_conjugate(lam, group):
+        mu = mu.real  # a real cluster (the rigid body's double zero): a real basis
+    n = A.shape[0]
+    M = np.linalg.matrix_power(A.T - mu * np.eye(n), len(group))
+    _, _, vh = np.linalg.svd(M)
+    return vh[-len(group):].conj()
+
+
+def modal_rows(A, B, horizon):
+    """The mix ``R`` of the final conditions in the modes of ``A`` (see the module notes).
+
+    Parameters
+    ----------
+    A : ndarray, shape (n, n)
+        Continuous state matrix in the LP's scaled states.
+    B : ndarray, shape (n,)
+        Its input column (scaled).
+    horizon : float
+        The manoeuvre's time scale (s): each row is scaled by its largest
+        response to an input sample within ``HORIZON`` time scales.
+
+    Returns
+    -------
+    ndarray, shape (n, n), or None
+        ``R`` (rows: modes); None where the modes do not give a well-conditioned
+        basis, or condition the response less than ``MIN_GAIN`` times better than
+        the states (then the conditions stay one per state).
+
+    Examples
+    --------
+    A unit mass (one cluster, the double zero) is conditioned well enough in its
+    states; two masses on a stiff spring are not:
+
+    >>> import numpy as np
+    >>> modal_rows(np.array([[0.0, 1.0], [0.0, 0.0]]), np.array([0.0, 1.0]), 1.0) is None
+    True
+    >>> import ctrlfric as cf
+    >>> sys = cf.mass_spring_chain([1.0] * 6, 1e4)
+    >>> modal_rows(sys.A, sys.B[:, 0], 1.0).shape
+    (12, 12)
+    """
+    A = np.asarray(A, float) * (HORIZON * horizon)
+    B = np.asarray(B, float).ravel() * (HORIZON * horizon)
+    n = A.shape[0]
+    if n < 2 or not np.all(np.isfinite(A)):
+        return None
+    try:
+        lam, left = sl.eig(A, left=True, right=False)
+    except (np.linalg.LinAlgError, ValueError):
+        return None
+    rows, done = [], set()
+    for group in _clusters(lam):
+        key = tuple(sorted(group))
+        if key in done:
+            continue
+        basis = _left_basis(A, lam, left, group)
+        if _self_conjugate(lam, group):
+            # a real cluster: a real basis (a single real eigenvalue's vector is real up
+            # to a complex factor, which the larger part removes)
+            part = np.real(basis) if np.abs(np.real(basis)).sum() >= \
+                np.abs(np.imag(basis)).sum() else np.imag(basis)
+            rows.append(part)
+        else:  # one of a conjugate pair of clusters: real and imaginary parts
+            rows += [np.real(basis), np.imag(basis)]
+            done.add(tuple(_mirror(lam, group)))
+        done.add(key)
+    W = np.vstack(rows)
+    if W.shape != (n, n):
+        return None
+    W /= np.linalg.norm(W, axis=1, keepdims=True)
+    # each row scaled by its largest response to an input sample over the horizon
+    fastest = float(np.abs(lam).max())  # rad per horizon
+    samples = int(max(RESPONSE_SAMPLES, 2 * n, np.ceil(2.0 * fastest)))
+    if samples > MAX_RESPONSE_SAMPLES:  # the time scale spans too many fast periods
+        return None
+    aug = np.zeros((n + 1, n + 1))
+    aug[:n, :n], aug[:n, n] = A, B
+    step = sl.expm(aug / samples)
+    Ad, Bd = step[:n, :n], step[:n, n]
+    plain = np.empty((n, samples))  # the scaled states' responses
+    v = Bd.copy()
+    for j in range(samples):
+        plain[:, j] = v
+        v = Ad @ v
+    peak = np.abs(W @ plain).max(axis=1)
+    reach = peak.max()
+    if not np.isfinite(reach) or reach <= 0.0:
+        return None
+    W /= np.maximum(peak, WEAKEST_MODE * reach)[:, None]
+    if not np.isfinite(W).all() or np.linalg.cond(W) > MAX_MIX_CONDITION:
+        return None
+    # used where it conditions the response better (the paper's plants keep theirs: a
+    # sample interval spanning a fast mode's periods millions of times gives no modes)
+    if MIN_GAIN * np.linalg.cond(W @ plain) > np.linalg.cond(plain):
+        return None
+    # every row peaks where the largest scaled state does: the rows, the knots and the
+    # slack keep the magnitudes of the conditions one per state
+    return W * np.abs(plain).max()
