@@ -35,9 +35,9 @@ __all__ = ["modal_rows"]
 CLUSTER_RTOL = 1e-5
 #: a mix whose own condition number exceeds this is not used (the identity is)
 MAX_MIX_CONDITION = 1e15
-#: the responses are measured over this many time scales (the minimum times of chains of
-#: 2 to 50 masses lie between 1 and 4 rigid-body times; below the minimum time the
-#: response is ill-conditioned in any coordinates)
+#: the conditioning is measured over this many time scales (the minimum times of chains
+#: of 2 to 50 masses lie between 1 and 4 rigid-body times; below the minimum time the
+#: response is ill-conditioned in any coordinates); the rows are scaled over one
 HORIZON = 4.0
 #: a time scale that needs more samples than this to resolve the fastest mode (more than
 #: 650 of its periods over the horizon) gets no mix
@@ -112,7 +112,8 @@ def modal_rows(A, B, horizon):
         Its input column (scaled).
     horizon : float
         The manoeuvre's time scale (s): each row is scaled by its largest
-        response to an input sample within ``HORIZON`` time scales.
+        response to an input sample within it; the gain in conditioning is
+        measured over ``HORIZON`` time scales.
 
     Returns
     -------
@@ -163,7 +164,8 @@ def modal_rows(A, B, horizon):
     if W.shape != (n, n):
         return None
     W /= np.linalg.norm(W, axis=1, keepdims=True)
-    # each row scaled by its largest response to an input sample over the horizon
+    # each row scaled by its largest response to an input sample over the time scale;
+    # the conditioning measured over HORIZON time scales
     fastest = float(np.abs(lam).max())  # rad per horizon
     samples = int(max(RESPONSE_SAMPLES, 2 * n, np.ceil(2.0 * fastest)))
     if samples > MAX_RESPONSE_SAMPLES:  # the time scale spans too many fast periods
@@ -177,7 +179,8 @@ def modal_rows(A, B, horizon):
     for j in range(samples):
         plain[:, j] = v
         v = Ad @ v
-    peak = np.abs(W @ plain).max(axis=1)
+    first = plain[:, :max(1, int(samples / HORIZON))]  # over the time scale itself
+    peak = np.abs(W @ first).max(axis=1)
     reach = peak.max()
     if not np.isfinite(reach) or reach <= 0.0:
         return None
@@ -190,4 +193,4 @@ def modal_rows(A, B, horizon):
         return None
     # every row peaks where the largest scaled state does: the rows, the knots and the
     # slack keep the magnitudes of the conditions one per state
-    return W * np.abs(plain).max()
+    return W * np.abs(first).max()
