@@ -9,9 +9,12 @@ simplex's bases inherit them (a vertex solved again from its basis was seen
 1e-3 outside the input bounds, which sent every grid to the banded
 interior-point LP).  The same conditions written in the plant's modes,
 each mode's row scaled by the largest response of that mode to the input,
-have condition numbers of 5 to 20 on the same chains, at every final time
-and sample count (they are the plant's own coordinates, not tuned to one
-``t_f``).
+have condition numbers of 5 to 20 on the same chains at final times from the
+minimum to four times it, at every sample count (they are the plant's own
+coordinates, not tuned to one ``t_f``; below the minimum time the response is
+ill-conditioned in any coordinates).  The mix is used where it conditions the
+response at least ``MIN_GAIN`` times better than the states (not on the
+paper's two- and three-mass plants).
 
 The rows are real: a complex pair of modes gives the real and the imaginary
 part of its left eigenvector; a cluster of (nearly) repeated eigenvalues (the
