@@ -101,7 +101,7 @@ def _engine(lp, manoeuvre, settings, started):
                        time_scale=manoeuvre.time_scale, rtol=settings.tf_rtol,
                        stuck_tolerance=_stuck_tolerance(manoeuvre),
                        tf_max=TF_MAX_FACTOR * manoeuvre.time_scale,
-                       coarse_samples=coarse_samples(lp))
+                       coarse_samples=_coarse_samples(lp))
     return policy, search
 
 
@@ -110,7 +110,7 @@ def _engine(lp, manoeuvre, settings, started):
 COARSE_SAMPLES_PER_STATE = 3
 
 
-def coarse_samples(lp):
+def _coarse_samples(lp):
     """``N`` of the search's coarse grid: ``design.coarse_samples``, or more for a plant
     of many states (``COARSE_SAMPLES_PER_STATE`` per state)."""
     return max(int(get("design.coarse_samples")), COARSE_SAMPLES_PER_STATE * lp.plant.nstates)

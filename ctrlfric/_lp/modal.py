@@ -31,6 +31,8 @@ over a knot carries the mix's large entries.
 import numpy as np
 import scipy.linalg as sl
 
+from .responses import impulse_responses
+
 __all__ = ["modal_rows"]
 
 #: eigenvalues closer than this (relative to the largest, in units of the time scale)
@@ -177,11 +179,7 @@ def modal_rows(A, B, horizon):
     aug[:n, :n], aug[:n, n] = A, B
     step = sl.expm(aug / samples)
     Ad, Bd = step[:n, :n], step[:n, n]
-    plain = np.empty((n, samples))  # the scaled states' responses
-    v = Bd.copy()
-    for j in range(samples):
-        plain[:, j] = v
-        v = Ad @ v
+    plain = impulse_responses(Ad, Bd, samples).T  # the scaled states' responses
     first = plain[:, :max(1, int(samples / HORIZON))]  # over the time scale itself
     peak = np.abs(W @ first).max(axis=1)
     reach = peak.max()

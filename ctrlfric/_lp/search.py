@@ -240,6 +240,14 @@ class Search:
         self.history.append((N, tf, out.solution.phi if out.solved else None))
         return out
 
+    def _may_double(self, bracket, failures):
+        """Before the first point, a reach LP the condensed form cannot solve is tried
+        again at twice the time, at most ``MAX_FAILED_DOUBLINGS`` times, instead of
+        banded: far below the minimum time the reach LP of a high-order plant is nearly
+        degenerate (a 30-mass chain at 0.43 of its minimum time: HiGHS's solve error)."""
+        return (bracket.lo is bracket.hi is None and failures < MAX_FAILED_DOUBLINGS
+                and not self.budget.exhausted())
+
     def _give_up(self, outcome):
         """A grid whose LP gave no point says nothing of the finer ones, unless the budget
         is spent: then its answer is the search's (raised)."""
@@ -302,11 +310,7 @@ class Search:
         failures = 0
         for _ in range(60):
             p, out = self._reach(x, N, estimate=True)
-            if p is None and out.status == FAILED and bracket.lo is bracket.hi is None and \
-                    failures < MAX_FAILED_DOUBLINGS and not self.budget.exhausted():
-                # far below the minimum time the reach LP of a high-order plant is nearly
-                # degenerate (a 30-mass chain at 0.43 of its minimum time: HiGHS's solve
-                # error): the estimate goes on from a longer time
+            if p is None and out.status == FAILED and self._may_double(bracket, failures):
                 failures += 1
                 x *= 2.0
                 continue
@@ -334,10 +338,8 @@ class Search:
         shrink, retreats, failures = [], 0, 0
         for _ in range(100):
             generation = self.generation
-            # before the first point, a reach LP the condensed form cannot solve (far below
-            # the minimum time of a high-order plant) is tried again at twice the time
-            # instead of banded (a 50-mass chain's banded LP took a minute)
-            first = bracket.lo is bracket.hi is None and failures < MAX_FAILED_DOUBLINGS
+            # (a 50-mass chain's banded LP took a minute: no banded LP before a point)
+            first = self._may_double(bracket, failures)
             p, out = self._reach(x, N, estimate=first)
             if p is None and out.status == FAILED and first and not self.budget.exhausted():
                 failures += 1
