@@ -9,6 +9,7 @@ search with intersample cuts (:mod:`ctrlfric._lp.search`,
 -> verification (:mod:`ctrlfric.simulation.verify`) -> :class:`~ctrlfric.DesignResult`.
 """
 
+import numbers
 import time as _time
 import warnings
 from dataclasses import dataclass, replace
@@ -56,6 +57,7 @@ class _Settings:
     breakaway_margin: float
     solver: str
     max_lp_solves: int
+    resample: int
 
     @classmethod
     def read(cls, num_samples, tf_rtol, velocity_epsilon, breakaway_margin, solver,
@@ -72,7 +74,14 @@ class _Settings:
         solver = get("design.solver", solver)
         if solver not in SOLVERS:
             raise SolverError(f"unknown LP solver {solver!r}; choose one of {SOLVERS}")
-        return cls(N, rtol, eps, margin, solver, get("design.max_lp_solves", max_lp_solves))
+        resample = get("design.resample")
+        if isinstance(resample, bool) or not isinstance(resample, numbers.Integral) or \
+                resample < 0:
+            raise CtrlfricError("ctrlfric.config 'design.resample' (doublings of num_samples "
+                                f"for a design that misses its verification) must be an "
+                                f"integer >= 0, got {resample!r}")
+        return cls(N, rtol, eps, margin, solver, get("design.max_lp_solves", max_lp_solves),
+                   int(resample))
 
 
 def _check_size(lp, N):
@@ -348,7 +357,7 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
         return _result(manoeuvre, augmentation, policy, search, at, started,
                        cut_search.rounds, user + callables, "time")
 
-    return _resampled(design_at, manoeuvre, settings.num_samples)
+    return _resampled(design_at, manoeuvre, settings.num_samples, settings.resample)
 
 
 @with_design_threads
@@ -448,9 +457,10 @@ def design_fixed_time(sys, final_state=None, tf=None, initial_state=0, *, umax, 
                    user + callables, objective, solver=f"cvxpy:{solver or 'CLARABEL'}")
 
 
-def _resampled(design_at, manoeuvre, N):
+def _resampled(design_at, manoeuvre, N, doublings):
     """The design at ``N`` samples, designed again at ``2 N``, ``4 N`` ... (up to
-    ``design.resample`` doublings) while a frictional design misses its verification.
+    ``doublings``, ``design.resample``) while a frictional design misses its
+    verification.
 
     The stick-slip model and the sampled LP differ between the samples: a body
     that creeps backwards by 1e-8 L between two samples, a stuck phase whose
@@ -462,7 +472,7 @@ def _resampled(design_at, manoeuvre, N):
     the time limit of the whole call passed) ends the doublings.
     """
     tried, result = [], None
-    for _ in range(int(get("design.resample")) + 1):
+    for _ in range(doublings + 1):
         refusal = None
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")

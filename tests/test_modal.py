@@ -102,7 +102,7 @@ def test_modal_and_per_state_conditions_give_one_minimum_time(monkeypatch, n, se
         mixed = cf.design_rest_to_rest(sys, xf, **kw)
         monkeypatch.setattr(RestToRestLP, "final_mix", property(lambda self: None))
         plain = cf.design_rest_to_rest(sys, xf, **kw)
-    assert mixed.num_samples == plain.num_samples
+    assert mixed.success and mixed.num_samples == plain.num_samples
     assert mixed.tf == pytest.approx(plain.tf, rel=3e-7)
 
 
@@ -148,3 +148,12 @@ def test_a_frictional_design_that_misses_its_verification_is_designed_again_fine
     for u in res.inputs:
         x = Ad @ x + Bd * (u - 6.0)
     assert np.max(np.abs(x[:6] - 0.01)) <= 1e-6 * 0.01
+
+
+@pytest.mark.parametrize("bad", [-1, 1.5, True, "2"])
+def test_a_bad_resample_setting_is_refused_with_its_name(bad):
+    sys, _ = _issue_chain(2, 1)
+    with cf.config.use(**{"design.resample": bad}):
+        with pytest.raises(cf.CtrlfricError, match="design.resample"):
+            cf.design_rest_to_rest(sys, cf.rigid_translation(sys, 0.01), umax=50.0,
+                                   num_samples=60)
