@@ -17,7 +17,7 @@ from ctrlfric._lp.responses import impulse_responses
 from ctrlfric._lp.sampled import RestToRestLP
 from ctrlfric.exceptions import InfeasibleError
 from ctrlfric.model.augmentation import augmentation_for
-from ctrlfric.model.intersample import expm_batch, fastest_period
+from ctrlfric.model.intersample import IntersampleGrid, expm_batch, fastest_period
 from ctrlfric.model.manoeuvre import Manoeuvre
 from ctrlfric.validation import parameter_names
 
@@ -81,6 +81,29 @@ def test_impulse_responses_and_batched_exponentials_match_step_by_step():
     for E, tau in zip(expm_batch(M, taus), taus, strict=True):
         ref = expm(M * tau)
         assert np.abs(E - ref).max() <= 1e-12 * np.abs(ref).max()
+
+
+@pytest.mark.parametrize("n, dt", [(2, 1e-3), (20, 1.4e-3), (20, 0.1), (50, 1e-2)])
+def test_intersample_rows_between_grid_points_match_the_matrix_exponential(n, dt):
+    # rows_at (a table of rows carried through e^{M dt / K} and a Taylor remainder on the
+    # row) against scipy's expm of [[A, B], [0, 0]] at each fraction, written here; with
+    # fractions outside [0, 1] it takes the batched exponential
+    rng = np.random.default_rng(n)
+    sys = cf.mass_spring_chain(rng.uniform(0.5, 2.0, n), rng.uniform(2e3, 2e4, n - 1))
+    A, B = np.asarray(sys.A, float), np.asarray(sys.B, float)[:, 0]
+    grid = IntersampleGrid(A, B, velocity_index=n)
+    aug = np.zeros((2 * n + 1, 2 * n + 1))
+    aug[:2 * n, :2 * n], aug[:2 * n, 2 * n] = A, B
+    for fractions in (np.r_[0.0, 1.0, rng.uniform(0, 1, 40)], [-0.25, 0.5, 1.5]):
+        c, g = grid.rows_at(dt, fractions)
+        for f, ci, gi in zip(fractions, c, g, strict=True):
+            E = expm(aug * dt * f)[n]  # the velocity's row
+            assert np.abs(ci - E[:2 * n]).max() <= 1e-11 * np.abs(E[:2 * n]).max()
+            assert abs(gi - E[2 * n]) <= 1e-11 * max(abs(E[2 * n]), 1e-300) + 1e-300
+    c, g = grid.rows(dt, 16)  # the interior grid points j / 16
+    for j in (1, 8, 15):
+        E = expm(aug * dt * j / 16)[n]
+        assert np.abs(c[j - 1] - E[:2 * n]).max() <= 1e-11 * np.abs(E[:2 * n]).max()
 
 
 @pytest.mark.parametrize("d, positive", [(0.1, False), (0.01, True), (0.01, False)])

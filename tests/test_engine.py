@@ -53,6 +53,17 @@ def test_running_out_of_time_passes_through_the_coarse_grids():
         minimum_time(lp, 400, 2.0, budget=Budget(None, 0.0, start=0.0))
 
 
+def test_a_banded_interior_point_lp_stops_at_its_time_limit():
+    # Clarabel takes the call's time limit (a 50-mass chain's banded LP ran 16 s past a
+    # 20 s budget): with no time left it stops at once and says it failed, and the same
+    # kept solver solves the LP again once it has time
+    lp = _oscillator_lp()
+    out = clarabel.solve(lp, 4.3, 200, exact=True, time_limit=0.0)
+    assert out.status == FAILED and "MaxTime" in out.message
+    again = clarabel.solve(lp, 4.3, 200, exact=True, time_limit=60.0)
+    assert again.solved
+
+
 def test_a_failed_lp_falls_back_to_highs_and_spends_two_lps(monkeypatch):
     calls = []
 

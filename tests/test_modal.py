@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 from oracles import _zoh
 
 import ctrlfric as cf
+import ctrlfric._lp.sampled as sampled
 from ctrlfric._lp.modal import modal_rows
 from ctrlfric._lp.sampled import RestToRestLP
 
@@ -106,10 +107,11 @@ def test_modal_and_per_state_conditions_give_one_minimum_time(monkeypatch, n, se
     assert mixed.tf == pytest.approx(plain.tf, rel=3e-7)
 
 
-@pytest.mark.parametrize("n, seed", [(10, 2), (20, 2), (20, 3)])
+@pytest.mark.parametrize("n, seed", [(10, 2), (20, 2), (20, 3), (50, 1)])
 def test_high_order_chain_is_designed_by_the_condensed_lp(n, seed):
-    # 10 and 20 masses, frictionless: the condensed LP designs them (before the modal
-    # conditions the 20-mass designs ran out of their 60 s in banded interior-point LPs);
+    # 10 to 50 masses, frictionless: the condensed LP designs them (before the modal
+    # conditions the 20-mass designs ran out of their 60 s in banded interior-point LPs;
+    # the 50-mass one did before its modes that the input cannot move were left free);
     # the input, propagated here, reaches the target to 1e-6 of the move
     sys, _ = _issue_chain(n, seed)
     xf = cf.rigid_translation(sys, 0.01)
@@ -160,3 +162,45 @@ def test_a_bad_resample_setting_is_refused_with_its_name(bad):
         with pytest.raises(cf.CtrlfricError, match="design.resample"):
             cf.design_rest_to_rest(sys, cf.rigid_translation(sys, 0.01), umax=50.0,
                                    num_samples=60)
+
+
+def test_modes_left_free_cannot_move_the_final_state_beyond_their_share():
+    # a 50-mass chain near its minimum time: some modes are left free, and the input
+    # within the bounds that moves each of them most (the signs of its response, from a
+    # propagation written here) leaves a final-state error from them all of at most the
+    # share (1e-8 of the scaled states)
+    sys, _ = _issue_chain(50, 1)
+    xf = cf.rigid_translation(sys, 0.01)
+    lp = RestToRestLP.for_manoeuvre(cf.Manoeuvre(sys, xf, umax=50.0), velocity_epsilon=1e-6,
+                                    breakaway_margin=1e-6)
+    T, N, tf = lp.time_scale, 400, 1.3
+    A, B = _scaled(sys, 0.01, 50.0, T)
+    assert np.allclose(lp.state_scale, np.r_[np.full(50, 0.01), np.full(50, 0.01 / T)])
+    free = lp.negligible_final_rows(tf, N)
+    assert 4 <= free.sum() < 20
+    W = lp.final_mix
+    Winv = np.linalg.inv(W)
+    G = W @ _final_response(A, B, tf, N)  # each mode's response to each input sample
+    error = 0.0
+    for i in np.flatnonzero(free):
+        worst = np.sign(G[i])  # |w| <= 1
+        error += np.abs(Winv[:, i]).max() * abs(G[i] @ worst)
+    assert error <= sampled.NEGLIGIBLE_SHARE * min(1.0, T / tf)
+    # the modes that matter are not free: the rigid body's and the strongest oscillation's
+    strength = np.abs(G).sum(axis=1) * np.abs(Winv).max(axis=0)
+    assert not free[np.argsort(strength)[-5:]].any()
+
+
+def test_a_share_that_frees_the_conditions_that_matter_is_caught_by_the_verification(
+        monkeypatch):
+    # the share is what keeps the design right: one of 1e-3 (a thousand times the
+    # verification's final-state tolerance) frees modes whose vibration is left at t_f,
+    # and the verification's own propagation refuses the design
+    sys, _ = _issue_chain(10, 2)
+    xf = cf.rigid_translation(sys, 0.01)
+    monkeypatch.setattr(sampled, "NEGLIGIBLE_SHARE", 1e-3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = cf.design_rest_to_rest(sys, xf, umax=50.0, num_samples=200)
+    assert not res.success
+    assert any("linear final-state error" in f for f in res.verification.failures)

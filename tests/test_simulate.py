@@ -177,12 +177,13 @@ def test_arrival_at_rest_at_the_final_time_is_a_stick(t1):
 def test_a_hold_of_many_fast_periods_is_refused_not_simulated_for_hours():
     # a 1.4e11 m move of a chain with a 208 Hz mode, 70 samples: the LP finds an input held
     # for 7.5e4 s a sample, whose stick-slip check would take 1.7e10 sub-steps (it ran for
-    # minutes and took 16 GB before the limit); refused at once with what to change
+    # minutes and took 16 GB before the limit); refused at once with what to change (the
+    # LP's t_f on this grid moves with its rounding: 5.1e6 s once, 2.7e6 s now)
     sys = cf.mass_spring_chain([1.4038841592334752, 1.0], 1e6, dampers=7.950366605354028,
                                actuated=1)
     fr = cf.Friction(static=1.4538686755861963, coulomb=1.0)
     with pytest.warns(cf.SamplingWarning):
-        with pytest.raises(cf.VerificationError, match=r"cannot be verified.*1\.7\d?e\+10 sub-"
+        with pytest.raises(cf.VerificationError, match=r"cannot be verified.*\de\+(09|10) sub-"
                                                    r".*num_samples >="):
             cf.design_rest_to_rest(sys, cf.rigid_translation(sys, 138988659317.05753),
                                    umax=1.7446424107034355, friction=fr, positive=True,

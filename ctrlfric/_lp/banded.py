@@ -117,7 +117,7 @@ class BandedForm:
         b_dyn = np.tile(bias[V], N)
         b_dyn[:nv] += As[V] @ z0
         F, h, used = self._final_rows(As, Bs, bias, z0, zf, N, nvar, used=final_rows)
-        final = final_conditions(self.lp, used)
+        final = final_conditions(self.lp, used, tf, N)
         if final.mix is not None:  # the conditions in the plant's modes (rows.final_conditions)
             F, h = sp.csr_matrix(sp.csr_matrix(final.mix) @ F), final.mix @ h
         box, delta = final.box, final.delta

@@ -35,6 +35,9 @@ from .rows import final_conditions, input_bounds, sample_rows, slew_rows
 
 __all__ = ["CondensedLP", "block_length"]
 
+#: blocks of at most this many samples keep a table of the powers ``A^0..A^K``
+POWER_TABLE_SAMPLES = 256
+
 
 
 def block_length(N, nstates=0):
@@ -61,9 +64,11 @@ def block_length(N, nstates=0):
 class _Model:
     """The scaled discrete model at one ``t_f`` in the pieces the rows need.
 
-    ``P[i] = A^i B``, ``power[i] = A^i`` and ``drift[i]`` the response to the
-    bias alone after ``i`` steps (``i <= K``); :meth:`final_response` the
-    final state as a function of all ``N`` inputs.
+    ``P[i] = A^i B`` and ``drift[i]`` the response to the bias alone after ``i``
+    steps (``i <= K``); :meth:`row_powers` the rows ``S A^i``;
+    :meth:`final_response` the final state as a function of all ``N`` inputs.
+    Nothing of size ``K^2`` or ``K n^2`` is held where a block is long (a plant
+    without conditions at the samples is one block of ``N``).
     """
 
     def __init__(self, lp, tf, N, K):
@@ -72,58 +77,61 @@ class _Model:
         self.z0 = lp.x0 / lp.state_scale
         n = As.shape[0]
         self.P = impulse_responses(As, Bs, K)
-        power = np.empty((K + 1, n, n))
-        power[0] = np.eye(n)
-        for i in range(K):
-            power[i + 1] = As @ power[i]
-        self.power = power
         self.drift = np.vstack([np.zeros(n), np.cumsum(impulse_responses(As, bias, K),
                                                        axis=0)])
         self.N, self.K = N, K
-        lag = np.arange(K + 1)[:, None] - 1 - np.arange(K)[None, :]  # i - 1 - t
-        #: local[i, t] = A^(i-1-t) B for t < i: the response at step i of a block to its
-        #: t-th input
-        self.local = np.where((lag >= 0)[:, :, None], self.P[np.clip(lag, 0, K - 1)], 0.0)
+        self._power = None
+
+    def row_powers(self, S, i):
+        """``S[m] A^(i[m])`` for every row ``m`` (``0 <= i <= K``), shape ``S.shape``.
+
+        From a table of ``A^0..A^K`` on short blocks, by powers of the few
+        distinct ``i`` on long ones.
+        """
+        As = self._model[0]
+        i = np.asarray(i, int)
+        if self.K <= POWER_TABLE_SAMPLES:
+            if self._power is None:
+                power = np.empty((self.K + 1,) + As.shape)
+                power[0] = np.eye(As.shape[0])
+                for j in range(self.K):
+                    power[j + 1] = As @ power[j]
+                self._power = power
+            return np.einsum("mn,mnp->mp", S, self._power[i])
+        out = np.empty_like(S, dtype=float)
+        for j in np.unique(i):
+            at = i == j
+            out[at] = S[at] @ np.linalg.matrix_power(As, int(j))
+        return out
 
     def final_response(self, rows):
         """``(G, h)``: the states ``rows`` at step ``N`` are ``G w + h``."""
         As, Bs, bias = self._model
         return condensed_final_response(As, Bs, bias, self.z0, self.N, rows)
 
-    def _forced(self, w):
-        """Each block's response to its own inputs, shape ``(blocks, K + 1, n)``."""
+    def block_states(self, w, starts):
+        """``Z[b, i]``: the state ``i`` steps into block ``b`` from ``starts[b]``
+        (shape ``(blocks, K + 1, n)``): the recursion, all blocks at once."""
+        As, Bs, bias = self._model
         N, K = self.N, self.K
-        nb = -(-N // K)
+        nb = starts.shape[0]
         W = np.zeros(nb * K)
         W[:N] = w
-        return np.einsum("itn,bt->bin", self.local, W.reshape(nb, K))
-
-    def block_states(self, w, starts, forced=None):
-        """``Z[b, i]``: the state ``i`` steps into block ``b`` from ``starts[b]``."""
-        forced = self._forced(w) if forced is None else forced
-        return np.einsum("inm,bm->bin", self.power, starts) + forced + self.drift[None]
+        W = W.reshape(nb, K)
+        Z = np.empty((nb, K + 1, starts.shape[1]))
+        Z[:, 0] = starts
+        for i in range(K):
+            Z[:, i + 1] = Z[:, i] @ As.T + W[:, i, None] * Bs + bias
+        return Z
 
     def states(self, w):
-        """States ``z_0..z_N`` (columns) of the inputs ``w``: block by block, each block
-        from the state at its start (sums in the order of the recursion's, no FFT)."""
-        N, K = self.N, self.K
-        forced = self._forced(w)
-        nb = forced.shape[0]
-        starts = np.empty((nb, self.z0.size))
-        starts[0] = self.z0
-        for b in range(1, nb):
-            starts[b] = self.power[K] @ starts[b - 1] + forced[b - 1, K] + self.drift[K]
-        return sample_states(self.block_states(w, starts, forced), N, K)
-
-
-def sample_states(Z, N, K):
-    """The states ``z_0..z_N`` (columns) of block states ``Z`` (see ``block_states``)."""
-    nb = Z.shape[0]
-    out = np.empty((Z.shape[2], N + 1))
-    out[:, :N] = Z[:, :K].reshape(nb * K, -1)[:N].T
-    last = (N - 1) // K
-    out[:, N] = Z[last, N - last * K]
-    return out
+        """States ``z_0..z_N`` (columns) of the inputs ``w``: the recursion from ``z_0``."""
+        As, Bs, bias = self._model
+        z = np.empty((self.z0.size, self.N + 1))
+        z[:, 0] = self.z0
+        for k in range(self.N):
+            z[:, k + 1] = As @ z[:, k] + Bs * w[k] + bias
+        return z
 
 
 class _Rows:
@@ -186,7 +194,9 @@ class CondensedLP:
     # ------------------------------------------------------------------
     def layout(self, N):
         """``(K, blocks, alpha column, sigma column, columns)`` of grid ``N``."""
-        K = block_length(N, self.n)
+        # no condition at the samples: nothing is gained by knots (the final rows are
+        # the LP; with knots, a 50-mass chain's bases failed), the paper's one block
+        K = block_length(N, self.n) if self.catalogue else N
         blocks = -(-N // K)
         alpha = N + (blocks - 1) * self.n
         return K, blocks, alpha, alpha + 1, alpha + 2
@@ -210,7 +220,7 @@ class CondensedLP:
         ks = np.asarray(ks, int)
         b = self.block_of(N, ks) if blocks is None else np.asarray(blocks, int)
         i = ks - b * K
-        SA = np.einsum("mn,mnp->mp", S, model.power[i])
+        SA = model.row_powers(S, i)
         const = np.einsum("mn,mn->m", S, model.drift[i])
         first = b == 0
         const[first] += SA[first] @ model.z0
@@ -245,7 +255,7 @@ class CondensedLP:
         eye = np.eye(self.n)
         # final conditions |z_N - z0 - alpha (zf - z0)| <= sigma + box (Eqs. 5-7)
         used = self._final_rows(model, N) if used is None else used
-        final = final_conditions(lp, used)
+        final = final_conditions(lp, used, tf, N)
         m, box = final.states.size, final.box
         r, c, v, const = self._state_rows(model, N, final.coef, np.full(m, N))
         for sign in (1.0, -1.0):  # e - sigma <= box and e + sigma >= -box

@@ -33,7 +33,7 @@ import scipy.linalg as sl
 
 from .responses import impulse_responses
 
-__all__ = ["modal_rows"]
+__all__ = ["modal_rows", "negligible_modes", "NEGLIGIBLE_SHARE"]
 
 #: eigenvalues closer than this (relative to the largest, in units of the time scale)
 #: form one cluster, whose rows span its left invariant subspace
@@ -56,6 +56,9 @@ MIN_GAIN = 10.0
 #: is 1e-16 / WEAKEST_MODE (a 30-mass chain's weakest mode is 1e-12 of its strongest: at
 #: full scale the exact LP's slack came out anywhere from 3e-4 to 3e-3 at one t_f)
 WEAKEST_MODE = 1e-6
+#: the scaled final-state error that the modes left free together may cause at most
+#: (:func:`negligible_modes`): 1e-2 of the verification's default ``verify.linear_rtol``
+NEGLIGIBLE_SHARE = 1e-8
 #: samples (at least; twice the states, or two per radian of the fastest mode, where
 #: more) of the input's response over the time scale that set each row's scale and
 #: measure the conditioning
@@ -195,3 +198,53 @@ def modal_rows(A, B, horizon):
     # every row peaks where the largest scaled state does: the rows, the knots and the
     # slack keep the magnitudes of the conditions one per state
     return W * np.abs(first).max()
+
+
+def negligible_modes(mix, G, h, start, delta, reach_of_input, share=NEGLIGIBLE_SHARE):
+    """The mixed final conditions no admissible input can move enough to matter.
+
+    A chain of tens of masses pushed at one end has modes that the input
+    hardly moves (its node sits near the pushed mass): on random 50-mass chains
+    the largest change of the ten weakest that any input within the bounds
+    makes over ``t_f`` leaves a scaled final-state error of 1e-14 to 1e-9.  Their
+    rows are nearly zero and make every basis that holds them ill-conditioned
+    (the response's condition number 2e11, 1.8e5 without them, at 1.3 times the
+    rigid-body time).  Such a row may be left free: whatever the input does,
+    the final state misses the target by at most the mode's reach times its
+    column of the inverse mix.
+
+    Parameters
+    ----------
+    mix : ndarray, shape (n, n)
+        The rows ``W`` of the conditions (:func:`modal_rows`): ``q = W z``.
+    G, h : ndarray
+        The scaled final states as ``G w + h`` (``G`` of shape ``(n, N)``).
+    start, delta : ndarray, shape (n,)
+        ``W z_0`` and ``W (z_f - z_0)``: the rows ask ``q_N = start + alpha delta``
+        with ``0 <= alpha <= 1``.
+    reach_of_input : ndarray, shape (N,)
+        The largest ``|w_k|`` the input bounds allow.
+    share : float
+        The scaled final-state error the free rows may cause together.
+
+    Returns
+    -------
+    ndarray of bool, shape (n,)
+        The rows to leave free (those of least reach first, while their errors
+        sum to at most ``share``).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> W = np.eye(2)
+    >>> G = np.array([[1.0, 1.0], [1e-12, -1e-12]])
+    >>> negligible_modes(W, G, np.zeros(2), np.zeros(2), np.zeros(2), np.ones(2)).tolist()
+    [False, True]
+    """
+    Gm, hm = mix @ G, mix @ h
+    reach = np.abs(Gm) @ reach_of_input + np.abs(hm - start) + np.abs(delta)
+    impact = reach * np.abs(np.linalg.inv(mix)).max(axis=0)
+    order = np.argsort(impact)
+    free = np.zeros(mix.shape[0], bool)
+    free[order[np.cumsum(impact[order]) <= share]] = True
+    return free

@@ -159,8 +159,12 @@ def slew_rows(lp):
     return SlewRows(1.0 / (lp.slew_rate / lp.input_scale))
 
 
-def final_conditions(lp, used):
-    """The final rows of the conditions ``used`` (positions in ``fixed_final``)."""
+def final_conditions(lp, used, tf=None, N=None):
+    """The final rows of the conditions ``used`` (positions in ``fixed_final``).
+
+    With ``tf`` and ``N``, the conditions in the plant's modes that no input can
+    move enough to matter are left free (an infinite box,
+    ``ctrlfric._lp.sampled.RestToRestLP.negligible_final_rows``)."""
     used = np.asarray(used, dtype=int)
     D = lp.state_scale
     z0, zf = lp.x0 / D, lp.xf / D
@@ -171,6 +175,8 @@ def final_conditions(lp, used):
     box = lp.final_box[used]
     if mix is not None:
         unit, start, delta = mix @ unit, mix @ start, mix @ delta
+        if tf is not None:
+            box = np.where(lp.negligible_final_rows(tf, N), np.inf, box)
     return FinalConditions(used=used, states=states, coef=unit, mix=mix, z0=start,
                            delta=delta, box=box)
 

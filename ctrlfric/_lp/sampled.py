@@ -65,11 +65,12 @@ from .backends.standard_form import SolverCache
 from .banded import BandedForm
 from .condensed import CondensedLP
 from .cuts import CutSet
-from .modal import modal_rows
+from .modal import NEGLIGIBLE_SHARE, modal_rows, negligible_modes
 from .outcome import INFEASIBLE, SOLVED, SolveOutcome
 from .policy import attempt
 from .problem import SampledProblem
 from .responses import condensed_final_response, implied_rows, propagate
+from .rows import input_bounds
 
 __all__ = ["RestToRestLP", "SampledSolution", "condensed_final_response", "implied_rows",
            "propagate"]
@@ -174,6 +175,7 @@ class RestToRestLP:
         self._steps = {}
         self._cut_terms = {}
         self._final_mix = False  # not computed yet (None: the conditions stay per state)
+        self._negligible = {}  # (tf, N): final conditions left free
         self.intersample = IntersampleGrid(plant.A, plant.B, plant.velocity_index)
         self.bound_grids = [IntersampleGrid(plant.A, plant.B, row=c)
                             for c, _, _ in problem.state_bounds]
@@ -493,6 +495,29 @@ class RestToRestLP:
         Bs = Bd * self.input_scale / D
         bias = -Bd * (self.coulomb or 0.0) / D
         return As, Bs, bias
+
+    def negligible_final_rows(self, tf, N):
+        """The final conditions in the plant's modes left free at ``tf`` on ``N`` samples
+        (``ctrlfric._lp.modal.negligible_modes``: no input within the bounds moves
+        them enough to matter); all False without a mix."""
+        mix = self.final_mix
+        if mix is None:
+            return np.zeros(self.fixed_final.size, bool)
+        key = (float(tf), int(N))
+        hit = self._negligible.get(key)
+        if hit is None:
+            D = self.state_scale
+            z0, zf = self.x0 / D, self.xf / D
+            G, h = condensed_final_response(*self.scaled_model(tf, N), z0, N,
+                                            np.arange(z0.size))
+            lower, upper = input_bounds(self, N)
+            hit = negligible_modes(mix, G, h, mix @ z0, mix @ (zf - z0),
+                                   np.maximum(np.abs(lower), np.abs(upper)),
+                                   NEGLIGIBLE_SHARE * min(1.0, self.time_scale / tf))
+            if len(self._negligible) >= 8:
+                self._negligible.pop(next(iter(self._negligible)))
+            self._negligible[key] = hit
+        return hit
 
     def kept_final_rows(self, G, h):
         """Positions in ``fixed_final`` of the final conditions kept, both LP forms.

@@ -12,7 +12,7 @@ other.
 """
 
 import numpy as np
-from scipy.linalg import expm
+from scipy.linalg import expm, matrix_balance
 
 __all__ = ["IntersampleGrid", "fastest_period", "spans_half_period", "points_per_interval",
            "expm_batch", "BOUND_GRID_REFINEMENT"]
@@ -136,25 +136,37 @@ class IntersampleGrid:
         self._aug = np.zeros((n + 1, n + 1))  # [[A, B], [0, 0]]: exp gives (Phi, Gamma)
         self._aug[:n, :n] = self.A
         self._aug[:n, n] = self.B
-        self._cache = {}
+        # balanced (a diagonal similarity of powers of two, exact): r e^{M tau} is
+        # (r s) e^{Mb tau} / s, and |Mb| is near the fastest rate, not the stiffest entry
+        _, (self._balance, _) = matrix_balance(self._aug, permute=False, separate=True)
+        self._balanced = self._aug * self._balance[None, :] / self._balance[:, None]
+        self._rate = float(np.abs(self._balanced).sum(axis=1).max())
+        self._start = np.append(self.row, 0.0) * self._balance
+        self._tables = {}
 
     def rows(self, dt, points):
         """``(c, g)`` of shape ``(points - 1, n)`` and ``(points - 1,)``: interior fractions."""
-        key = (float(dt), int(points))
-        hit = self._cache.get(key)
+        n = self.B.size
+        W = self._row_table(dt, points)[1:points]
+        return W[:, :n], W[:, n]
+
+    def _row_table(self, dt, steps):
+        """``[c, g]`` at the fractions ``q / steps``, ``q = 0..steps`` (shape
+        ``(steps + 1, n + 1)``): the row ``r`` carried through ``e^{M dt / steps}`` one
+        step at a time (a vector times a matrix a step, not a matrix product)."""
+        key = (float(dt), int(steps))
+        hit = self._tables.get(key)
         if hit is None:
-            n = self.B.size
-            step = expm(self._aug * (dt / points))
-            c = np.empty((points - 1, n))
-            g = np.empty(points - 1)
-            E = step.copy()
-            for j in range(points - 1):
-                c[j], g[j] = self.row @ E[:n, :n], self.row @ E[:n, n]
-                E = E @ step
-            hit = (c, g)
-            if len(self._cache) > 64:
-                self._cache.clear()
-            self._cache[key] = hit
+            step = expm(self._balanced * (dt / steps))
+            W = np.empty((steps + 1, self._start.size))
+            W[0] = self._start
+            for q in range(steps):
+                W[q + 1] = W[q] @ step
+            hit = W / self._balance
+            hit.setflags(write=False)
+            if len(self._tables) > 64:
+                self._tables.clear()
+            self._tables[key] = hit
         return hit
 
     def row_at(self, dt, fraction):
@@ -164,10 +176,32 @@ class IntersampleGrid:
 
     def rows_at(self, dt, fractions):
         """``(c, g)`` at ``tau = f dt`` for every ``f`` in ``fractions``: shapes
-        ``(m, n)`` and ``(m,)`` (the exponentials batched, :func:`expm_batch`)."""
+        ``(m, n)`` and ``(m,)``.
+
+        Exact to rounding: ``tau`` splits into ``q dt / K`` and a remainder of at most
+        ``dt / K``, with ``K`` from the balanced ``[[A, B], [0, 0]]`` so that the
+        remainder's exponent has a norm of at most 1/2; the row at ``q dt / K`` comes
+        from a table (:meth:`_row_table`) and the remainder's exponential is a Taylor
+        series applied to that row (vectors times the matrix, no matrix
+        exponential per point).  Fractions outside ``[0, 1]`` take
+        :func:`expm_batch`.
+        """
         n = self.B.size
-        E = expm_batch(self._aug, dt * np.asarray(fractions, float))
-        return E[:, :n, :n].transpose(0, 2, 1) @ self.row, E[:, :n, n] @ self.row
+        f = np.asarray(fractions, float).ravel()
+        if f.size and (f.min() < 0.0 or f.max() > 1.0):
+            E = expm_batch(self._aug, dt * f)
+            return E[:, :n, :n].transpose(0, 2, 1) @ self.row, E[:, :n, n] @ self.row
+        steps = max(1, int(np.ceil(self._rate * abs(dt) / 0.5)))
+        table = self._row_table(dt, steps) * self._balance
+        q = np.minimum(np.floor(f * steps).astype(int), steps)
+        rest = (dt * (f - q / steps))[:, None]
+        term = table[q]
+        W = term.copy()
+        for i in range(1, TAYLOR_TERMS + 1):
+            term = (term @ self._balanced) * (rest / i)
+            W += term
+        W /= self._balance
+        return W[:, :n], W[:, n]
 
     def minima(self, states, inputs, bias, dt, points, sign=1.0, below=np.inf, values=None,
                edges=False):

@@ -41,8 +41,9 @@ def _stack_rows(blocks, n):
 
 
 def solve_standard(lp, tol, polish=True, cache=None, time_limit=None):
-    """Clarabel on a ``ctrlfric._lp.backends.standard_form.LinearProgram``
-    (``time_limit`` is not used: Clarabel stops after its 100 iterations)."""
+    """Clarabel on a ``ctrlfric._lp.backends.standard_form.LinearProgram``; it stops
+    after 100 iterations or ``time_limit`` seconds (its ``MaxTime``: a failed
+    outcome, no evidence either way)."""
     import clarabel
 
     n = lp.c.size
@@ -78,6 +79,9 @@ def solve_standard(lp, tol, polish=True, cache=None, time_limit=None):
     else:
         pattern = (A.indptr, A.indices, np.array([nzero]))
         solver = cache.solver((bool(polish), tol, A.shape), pattern, make, c, A, b)
+    # a kept solver holds the settings it was made with: the limit of this call is set
+    settings.time_limit = np.inf if time_limit is None else max(float(time_limit), 0.0)
+    solver.update(settings=settings)
     sol = solver.solve()
     status = str(sol.status)
     if status in ("Solved", "AlmostSolved"):
