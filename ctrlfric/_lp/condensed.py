@@ -80,7 +80,7 @@ class _Model:
         self.drift = np.vstack([np.zeros(n), np.cumsum(impulse_responses(As, bias, K),
                                                        axis=0)])
         self.N, self.K = N, K
-        self._power = None
+        self._power = self._local = None
 
     def row_powers(self, S, i):
         """``S[m] A^(i[m])`` for every row ``m`` (``0 <= i <= K``), shape ``S.shape``.
@@ -109,15 +109,35 @@ class _Model:
         As, Bs, bias = self._model
         return condensed_final_response(As, Bs, bias, self.z0, self.N, rows)
 
+    def _table(self):
+        """``(power, local)`` of a short block: ``power[i] = A^i`` and ``local[i, t] =
+        A^(i-1-t) B`` for ``t < i`` (the response at step ``i`` of a block to its
+        ``t``-th input), made on first use."""
+        if self._local is None:
+            self.row_powers(np.zeros((0, self.z0.size)), np.zeros(0, int))  # the powers
+            K = self.K
+            lag = np.arange(K + 1)[:, None] - 1 - np.arange(K)[None, :]  # i - 1 - t
+            self._local = np.where((lag >= 0)[:, :, None], self.P[np.clip(lag, 0, K - 1)],
+                                   0.0)
+        return self._power, self._local
+
     def block_states(self, w, starts):
         """``Z[b, i]``: the state ``i`` steps into block ``b`` from ``starts[b]``
-        (shape ``(blocks, K + 1, n)``): the recursion, all blocks at once."""
+        (shape ``(blocks, K + 1, n)``).
+
+        Short blocks from the tables of :meth:`_table` (sums in the order of the
+        recursion's, no FFT), long ones by the recursion itself, all blocks at once.
+        """
         As, Bs, bias = self._model
         N, K = self.N, self.K
         nb = starts.shape[0]
         W = np.zeros(nb * K)
         W[:N] = w
         W = W.reshape(nb, K)
+        if K <= POWER_TABLE_SAMPLES:
+            power, local = self._table()
+            return (np.einsum("inm,bm->bin", power, starts)
+                    + np.einsum("itn,bt->bin", local, W) + self.drift[None])
         Z = np.empty((nb, K + 1, starts.shape[1]))
         Z[:, 0] = starts
         for i in range(K):
@@ -125,13 +145,30 @@ class _Model:
         return Z
 
     def states(self, w):
-        """States ``z_0..z_N`` (columns) of the inputs ``w``: the recursion from ``z_0``."""
-        As, Bs, bias = self._model
-        z = np.empty((self.z0.size, self.N + 1))
-        z[:, 0] = self.z0
-        for k in range(self.N):
-            z[:, k + 1] = As @ z[:, k] + Bs * w[k] + bias
-        return z
+        """States ``z_0..z_N`` (columns) of the inputs ``w``: block by block, each block
+        from the state reached at the end of the one before."""
+        N, K = self.N, self.K
+        nb = -(-N // K)
+        starts = np.empty((nb, self.z0.size))
+        starts[0] = self.z0
+        if nb > 1:  # (a long block is the only one: the plant without sample rows)
+            power, local = self._table()
+            W = np.zeros(nb * K)
+            W[:N] = w
+            ends = W.reshape(nb, K) @ local[K]  # each block's forced end state
+            for b in range(1, nb):
+                starts[b] = power[K] @ starts[b - 1] + ends[b - 1] + self.drift[K]
+        return sample_states(self.block_states(w, starts), N, K)
+
+
+def sample_states(Z, N, K):
+    """The states ``z_0..z_N`` (columns) of block states ``Z`` (see ``block_states``)."""
+    nb = Z.shape[0]
+    out = np.empty((Z.shape[2], N + 1))
+    out[:, :N] = Z[:, :K].reshape(nb * K, -1)[:N].T
+    last = (N - 1) // K
+    out[:, N] = Z[last, N - last * K]
+    return out
 
 
 class _Rows:
