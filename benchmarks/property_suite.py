@@ -3,9 +3,11 @@
 Run: ``python benchmarks/property_suite.py --cases 300``.  Draws chains like
 ``tests/test_property.py`` but larger (1 to 6 masses, N = 60 to 400; set
 ``--max-masses`` and ``--samples MIN MAX``; ``--large`` is the profile of 1 to
-12 masses), checks every answer against the independent references of
-``tests/oracles.py`` and prints the counts: verified, unverified (returned with
-``success=False``: honest, but no design), wrong successes, certified designs
+12 masses; ``--bases`` designs each chain in a random state basis through the general
+path and judges it in the chain's coordinates), checks every answer against the
+independent references of ``tests/oracles.py`` and prints the counts: verified,
+unverified (returned with ``success=False``: honest, but no design), wrong successes,
+certified designs
 that are not minimal (the reference LP is feasible below ``tf_lower``),
 refusals (justified, or false when the reference LP solves the problem),
 crashes, calls over the time limit and seconds.  The reference LP keeps the
@@ -28,7 +30,7 @@ from collections import Counter
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
 
 from hypothesis import HealthCheck, given, seed, settings  # noqa: E402
-from oracles import classify, refusal_is_false, rigid_time  # noqa: E402
+from oracles import classify, classify_in_basis, refusal_is_false, rigid_time  # noqa: E402
 from test_property import cases  # noqa: E402
 
 import ctrlfric as cf  # noqa: E402
@@ -44,6 +46,10 @@ def main():
     parser.add_argument("--large", action="store_true",
                         help="the large profile: 1 to 12 masses (--max-masses 12)")
     parser.add_argument("--samples", type=int, nargs=2, default=(60, 400), metavar=("MIN", "MAX"))
+    parser.add_argument("--bases", action="store_true",
+                        help="design every chain in a random state basis through the "
+                             "general path (cf.design_motion), judged in the chain's own "
+                             "coordinates (no desensitizing, no certificate test)")
     parser.add_argument("--no-minimal", dest="minimal", action="store_false",
                         help="skip the test of certified t_f against a faster reference input")
     parser.add_argument("--reference-seconds", type=float, default=60.0,
@@ -64,7 +70,10 @@ def main():
         if args.progress:
             print(f"     {case}", flush=True)
         t0 = time.perf_counter()
-        outcome, detail, res = classify(case, minimal=args.minimal)
+        if args.bases:
+            outcome, detail, res, case = classify_in_basis(case, seed=len(seconds))
+        else:
+            outcome, detail, res = classify(case, minimal=args.minimal)
         seconds.append(time.perf_counter() - t0)
         if outcome == "refused":
             tf = refusal_is_false(case, rigid_time(case), time_limit=args.reference_seconds)

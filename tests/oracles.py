@@ -9,8 +9,9 @@ Only the nonlinear check uses ctrlfric's ``simulate_friction``, with the
 independent ``method='ivp'`` integrator (solve_ivp, DOP853).
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
+import control as ct
 import numpy as np
 from scipy.linalg import expm
 from scipy.optimize import linprog
@@ -345,3 +346,98 @@ def classify(case, minimal=False):
                 f"{res.tf_lower:.8g} s), but the reference LP is feasible at {faster:.8g} s",
                 res)
     return "verified", "", res
+
+
+def random_basis(n, seed):
+    """A well-conditioned random change of basis ``z = T x`` (condition number below 50)."""
+    rng = np.random.default_rng(seed)
+    while True:
+        T = rng.normal(size=(n, n))
+        if np.linalg.cond(T) < 50:
+            return T
+
+
+def in_random_basis(case, seed):
+    """The case's chain in a random basis, read as a general plant: ``(sys, T, friction)``.
+
+    With friction, the force on the pushed mass is a second input column ``Ff``
+    (the pushed mass's column of ``B``) and that mass's velocity an output
+    ``body``, so that both survive the change of basis ``z = T x``.
+    """
+    chain = case.sys()
+    nx = chain.nstates
+    A, B = np.asarray(chain.A, float), np.asarray(chain.B, float)
+    if case.friction is None:
+        sys, friction = ct.ss(A, B, np.eye(nx), 0), None
+    else:
+        C = np.vstack([np.eye(nx), np.eye(nx)[nx // 2 + case.actuated]])
+        sys = ct.ss(A, np.column_stack([B, B]), C, 0, inputs=["u", "Ff"],
+                    outputs=[f"y{i}" for i in range(nx)] + ["body"])
+        friction = cf.Friction(case.static, case.coulomb, velocity="body", input="Ff")
+    T = random_basis(nx, seed)
+    return ct.similarity_transform(sys, T), T, friction
+
+
+def check_success_in_basis(case, res):
+    """Reasons why a design of ``case`` in another basis is wrong, judged in the chain's
+    own coordinates: the input bounds, and the chain's response to the design's control
+    (the ZOH propagation without friction; the stick-slip simulation, method 'ivp', with
+    it: final positions within 1e-6 L, 1e-3 L where the body sticks, no backward travel
+    beyond 1e-6 L)."""
+    n = len(case.masses)
+    L = abs(case.distance)
+    sign = np.sign(case.distance)
+    u = np.asarray(res.inputs, float)[0]
+    wrong = []
+    lo = 0.0 if case.positive else -case.umax
+    if np.max(sign * u) > case.umax * (1 + 1e-9) or np.min(sign * u) < lo - 1e-9 * case.umax:
+        wrong.append("input bounds")
+    target = np.r_[np.full(n, case.distance), np.zeros(n)]
+    if case.friction is None:
+        A, B = chain_matrices(case)
+        x = propagate(A, B, res.time, u, 0.0)
+        scale = np.r_[np.full(n, L), np.full(n, L / res.tf)]
+        if np.max(np.abs(x[:, -1] - target) / scale) > 1e-6:
+            wrong.append("linear final state")
+        return wrong
+    sim = cf.simulate_friction(case.sys(), res.time, u, case.friction, method="ivp")
+    limit = 1e-3 if res.stuck_intervals else 1e-6
+    miss = np.max(np.abs(sim.final_state[:n] - case.distance)) / L
+    if miss > limit:
+        wrong.append(f"nonlinear final position {miss:.2e} L")
+    v = sign * sim.states[n + case.actuated]
+    back = np.sum(np.diff(sim.time) * np.maximum(0.0, -0.5 * (v[1:] + v[:-1]))) / L
+    if back > 1e-6:
+        wrong.append(f"backward travel {back:.2e} L")
+    return wrong
+
+
+def classify_in_basis(case, seed):
+    """:func:`classify` of ``case`` designed in a random basis (:func:`in_random_basis`) by
+    the general path (``cf.design_motion``, forward motion), without desensitizing (the
+    general path has no sensitivity states); no certificate test (the general path
+    certifies per schedule).  Returns ``(outcome, detail, result, case)`` with the case as
+    designed."""
+    import warnings
+
+    case = replace(case, desensitize=None)
+    sys, T, friction = in_random_basis(case, seed)
+    x = np.r_[np.full(len(case.masses), case.distance), np.zeros(len(case.masses))]
+    low, high = (0.0, case.umax) if case.positive else (-case.umax, case.umax)
+    if case.distance < 0:
+        low, high = -high, -low
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            res = cf.design_motion(sys, T @ x, umax=high, umin=low, friction=friction,
+                                   num_samples=case.num_samples)
+        except (cf.InfeasibleError, cf.SolverError, cf.VerificationError) as err:
+            return "refused", str(err), None, case
+        except Exception as err:  # noqa: BLE001 - any other exception is a crash
+            return "crash", f"{type(err).__name__}: {err}", None, case
+    if not res.success:
+        return "unverified", res.message, res, case
+    wrong = check_success_in_basis(case, res)
+    if wrong:
+        return "wrong", "; ".join(wrong), res, case
+    return "verified", "", res, case

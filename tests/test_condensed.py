@@ -13,6 +13,7 @@ import ctrlfric as cf
 import ctrlfric._lp.backends.dual_simplex as simplex
 import ctrlfric._lp.condensed as condensed
 from ctrlfric._lp.cuts import find_bound_cuts
+from ctrlfric._lp.outcome import DEFERRED
 from ctrlfric._lp.responses import impulse_responses
 from ctrlfric._lp.sampled import RestToRestLP
 from ctrlfric.exceptions import InfeasibleError
@@ -81,6 +82,19 @@ def test_impulse_responses_and_batched_exponentials_match_step_by_step():
     for E, tau in zip(expm_batch(M, taus), taus, strict=True):
         ref = expm(M * tau)
         assert np.abs(E - ref).max() <= 1e-12 * np.abs(ref).max()
+
+
+def test_a_solve_out_of_time_defers_without_handing_its_grid_over():
+    # the time limit is the call's, not a failure of the grid's bases: a condensed solve
+    # that HiGHS stops at the limit defers (the budget then says it is out of time), is
+    # not retried from scratch with the whole limit again (a 50-mass design ran 5 s past
+    # a 30 s budget so), and the grid stays condensed
+    lp = _paper_lp(0.01, False, "auto")
+    out = simplex.solve(lp, 0.2, 400, exact=True, time_limit=0.0)
+    state = simplex.state_of(lp)
+    assert out.status == DEFERRED
+    assert 400 not in state.banded and state.failures.get(400, 0) == 0
+    assert simplex.solve(lp, 0.2, 400, exact=True).solved  # with time, it solves
 
 
 @pytest.mark.parametrize("n, dt", [(2, 1e-3), (20, 1.4e-3), (20, 0.1), (50, 1e-2)])

@@ -427,6 +427,10 @@ def _simulation(modes, t, u, method):
         flow = _IvpFlow(modes)
     else:
         raise CtrlfricError(f"method must be 'exact' or 'ivp', got {method!r}")
+    if isinstance(modes, _FreeModes):
+        # no friction, no events: each interval is one exact step, however long the hold
+        # (a frictionless design held 2.3e4 s over a 0.03 s mode asked for 1.4e7 sub-steps)
+        return flow, np.inf
     eig = np.abs(np.linalg.eigvals(modes.A))
     wmax = eig.max() if eig.size and eig.max() > 0 else 0.0
     substep = 2 * np.pi / wmax / 16 if wmax > 0 else np.inf

@@ -25,6 +25,7 @@ LP's discrete model, meet the rows to rounding (the simplex's own tolerance,
 1e-10 on the scaled rows, is the smallest HiGHS accepts).
 """
 
+import time
 from dataclasses import dataclass, field
 
 import highspy
@@ -152,23 +153,29 @@ def solve_form(form, state, tf, N, exact=False, derivative=False, time_limit=Non
     (A, const, lower, upper), row_keys, used, model = form.rows(tf, N, keys)
     _, _, ia, isg, ncol = form.layout(N)
     c, lb, ub = form.columns(N, exact)
+    deadline = None if time_limit is None else time.perf_counter() + time_limit
     h = _load(A, const, lower, upper, c, lb, ub, tol, time_limit)
     # a run from scratch is one that neither starts from a basis nor has rows added
     cold = not _warm_start(form, state, h, N, row_keys, lb, ub)
     iterations = 0
     for _ in range(MAX_GENERATION_ROUNDS):
-        h.run()
+        _run(h, deadline)
         iterations += int(h.getInfo().simplex_iteration_count)
         status = h.getModelStatus()
+        if status == highspy.HighsModelStatus.kTimeLimit:
+            # the call's time is spent (not a failure of the grid): the budget says so
+            return None
         if status not in (highspy.HighsModelStatus.kOptimal,
                           highspy.HighsModelStatus.kInfeasible) and not cold:
             # HiGHS gave up from the warm basis (status 'Unknown' seen after rows were
             # added on a badly scaled chain): once more from scratch with these rows
             cold = True
             h = _load(A, const, lower, upper, c, lb, ub, tol, time_limit)
-            h.run()
+            _run(h, deadline)
             iterations += int(h.getInfo().simplex_iteration_count)
             status = h.getModelStatus()
+            if status == highspy.HighsModelStatus.kTimeLimit:
+                return None
         if status == highspy.HighsModelStatus.kInfeasible:
             # an infeasible claim is rare (the rows are elastic but for the sample
             # rows) and HiGHS was seen to make it wrongly on an ill-conditioned chain
@@ -233,6 +240,14 @@ def solve_form(form, state, tf, N, exact=False, derivative=False, time_limit=Non
         dphi = reach_derivative(y, lambda step: form.drift(tf, step, N, x, model, row_keys),
                                 tf)
     return "optimal", x[:N], x[ia], x[isg], z, iterations, dphi, checked
+
+
+def _run(h, deadline):
+    """``h.run()`` within what is left before ``deadline`` (each run of the row
+    generation would otherwise get the whole limit again)."""
+    if deadline is not None:
+        h.setOptionValue("time_limit", max(deadline - time.perf_counter(), 1e-3))
+    h.run()
 
 
 def _hand_over(state, N):
