@@ -418,6 +418,30 @@ def test_an_uncontrollable_plant_is_refused_with_its_modes():
         general_plant(sys)
 
 
+def test_a_stiff_chain_in_a_random_basis_is_controllable_and_designed():
+    # a 1 : 42 : 0.12 kg chain on 249 and 15230 N/m pushed at its middle mass, in a random
+    # basis (the property suite's --bases profile): the plain PBH test called its 353 rad/s
+    # mode uncontrollable (1e-9 of the largest singular value, in units where the springs
+    # dwarf the input); the balanced test keeps it, and the general path's minimum time is
+    # the paper engine's on the chain itself
+    chain = cf.mass_spring_chain([1.0, 42.424313179257325, 0.12243279745759238],
+                                 [249.41896583269886, 15230.042376457219], actuated=1)
+    xf = cf.rigid_translation(chain, -0.012589254117941675)
+    T = _transform(chain.nstates, 0)
+    moved = ct.similarity_transform(ct.ss(chain.A, chain.B, np.eye(6), 0), T)
+    assert general_plant(moved).B.shape == (6, 1)
+    kw = dict(umax=9.275540410741542, num_samples=116)
+    paper = cf.design_rest_to_rest(chain, xf, **kw)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", cf.SamplingWarning)
+        there = cf.design_motion(moved, T @ xf, **kw)
+    assert paper.success and there.success
+    assert there.tf == pytest.approx(paper.tf, rel=1e-6)
+    # still refused where the input truly cannot move a mode (the test above)
+    with pytest.raises(cf.ModelError, match="not controllable"):
+        general_plant(ct.ss(np.diag([-1.0, -2.0]), [[1.0], [0.0]], np.eye(2), 0))
+
+
 def test_the_friction_input_must_push_its_body_forward():
     sys = motor_plant()
     B = np.asarray(sys.B).copy()

@@ -26,6 +26,13 @@ scaled state's: the slack ``sigma`` is then the miss of each mode relative to
 what the input does to it.  The condensed form keeps its knots in the same
 coordinates (``ctrlfric._lp.condensed.CondensedLP``), so that no row
 over a knot carries the mix's large entries.
+
+A mode that no input within the bounds can move enough to matter (its reach
+over ``t_f`` times its column of ``W^-1``, summed over such modes, at most
+``NEGLIGIBLE_SHARE`` of the scaled final state) is left free
+(:func:`negligible_modes`): its row is nearly zero and would only
+ill-condition the bases that hold it.  The verification's propagation of the
+input judges the final state as before.
 """
 
 import numpy as np

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 
 import control as ct
 import numpy as np
+from scipy.linalg import matrix_balance
 
 from ..exceptions import ModelError, NonCollocatedError
 from .friction import Friction
@@ -132,7 +133,13 @@ class GeneralPlant:
 def controllable(A, B, rtol=1e-9):
     """The PBH test: ``rank [A - lambda I, B] = n`` at every eigenvalue of ``A``.
 
-    Returns the eigenvalues (as a list) at which the rank drops.
+    Returns the eigenvalues (as a list) at which the rank drops.  The test runs on
+    ``A`` balanced (a diagonal similarity of powers of two, which keeps the rank) with
+    ``A - lambda I`` and ``B`` each scaled to norm 1, so that units (positions against
+    velocities, a stiff spring against a light input) do not read as a lost rank:
+    random two- to four-mass chains in random bases, stiffness up to 1e6 N/m, were
+    refused by the plain test at ``rtol`` 1e-9 where their smallest singular value is
+    5e-9 to 3e-6 of the largest this way.
 
     Examples
     --------
@@ -145,10 +152,14 @@ def controllable(A, B, rtol=1e-9):
     A = np.asarray(A, float)
     B = np.asarray(B, float).reshape(A.shape[0], -1)
     n = A.shape[0]
-    scale = max(np.linalg.norm(A, 2), np.linalg.norm(B, 2), 1e-300)
+    _, (balance, _) = matrix_balance(A, permute=False, separate=True)
+    A = A * balance[None, :] / balance[:, None]
+    B = B / balance[:, None]
+    norm_a = max(np.linalg.norm(A, 2), 1e-300)
+    norm_b = max(np.linalg.norm(B, 2), 1e-300)
     lost = []
     for lam in np.linalg.eigvals(A):
-        M = np.hstack([A - lam * np.eye(n), B]) / scale
+        M = np.hstack([(A - lam * np.eye(n)) / norm_a, B / norm_b])
         s = np.linalg.svd(M, compute_uv=False)
         if s.size < n or s[n - 1] <= rtol * s[0]:
             lost.append(complex(np.round(lam, 12)))
