@@ -36,7 +36,13 @@ from ._lp.schedule_search import (
 )
 from .blas import with_design_threads
 from .config import get
-from .exceptions import CtrlfricError, InfeasibleError, VerificationWarning, warn_caller
+from .exceptions import (
+    CtrlfricError,
+    InfeasibleError,
+    VerificationError,
+    VerificationWarning,
+    warn_caller,
+)
 from .model.friction import Friction
 from .model.motion import GeneralManoeuvre
 from .model.schedule import BACKWARD, FORWARD, STUCK, MotionSchedule
@@ -187,7 +193,9 @@ def design_motion(sys, final_state=None, initial_state=0, *, umax, umin=None, fr
     SolverError
         HiGHS failed, or ``design.max_seconds`` passed.
     VerificationError
-        The stick-slip verification did not finish within ``design.max_seconds``.
+        The stick-slip verification did not finish within ``design.max_seconds``,
+        or would need more than ``simulate.max_substeps`` sub-steps (an input held
+        over many periods of a mode the grid does not resolve).
 
     Examples
     --------
@@ -316,7 +324,11 @@ def _prescribed(man, lp, N, schedule, budget, tf_rtol):
 def _verification(man, design, N):
     grid = np.linspace(0.0, design.tf, N + 1)
     modes = design.schedule.array() if man.plant.frictional else np.ones(N, int)
-    return verify_motion(man, grid, design.solution.inputs, modes)
+    try:
+        return verify_motion(man, grid, design.solution.inputs, modes)
+    except CtrlfricError as err:  # a stick-slip simulation too long to run: a refusal
+        raise VerificationError(f"the design at t_f = {design.tf:.6g} s cannot be "
+                                f"verified: {err}") from None
 
 
 def _sticks(verification):

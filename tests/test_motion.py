@@ -442,6 +442,20 @@ def test_a_stiff_chain_in_a_random_basis_is_controllable_and_designed():
         general_plant(ct.ss(np.diag([-1.0, -2.0]), [[1.0], [0.0]], np.eye(2), 0))
 
 
+def test_a_general_design_too_long_to_simulate_is_refused_not_crashed():
+    # a stiff chain on 24 samples (each longer than its 0.044 s period): its stick-slip
+    # check needs more sub-steps than a limit of 10 allows, which is a refusal of the
+    # package's kind (as for the paper's chains), not a bare CtrlfricError
+    plain = cf.mass_spring_chain([1.0, 1.0], 1e4)
+    chain = _with_friction_input(plain)
+    friction = cf.Friction(0.3, 0.2, velocity="body", input="Ff")
+    with cf.config.use(**{"simulate.max_substeps": 10}), warnings.catch_warnings():
+        warnings.simplefilter("ignore", cf.SamplingWarning)
+        with pytest.raises(cf.VerificationError, match="cannot be verified.*sub-steps"):
+            cf.design_motion(chain, cf.rigid_translation(plain, 1.0), umax=1,
+                             friction=friction, num_samples=24, schedule=[1] * 24)
+
+
 def test_the_friction_input_must_push_its_body_forward():
     sys = motor_plant()
     B = np.asarray(sys.B).copy()
