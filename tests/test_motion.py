@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from oracles import random_basis
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 from scipy.optimize import linprog
@@ -27,15 +28,6 @@ SLOW = settings(max_examples=6, deadline=None, derandomize=True,
 
 def _random_chain(draw_masses, draw_springs):
     return cf.mass_spring_chain(draw_masses, draw_springs)
-
-
-def _transform(n, seed):
-    """A well-conditioned random basis change (condition number below 50)."""
-    rng = np.random.default_rng(seed)
-    while True:
-        T = rng.normal(size=(n, n))
-        if np.linalg.cond(T) < 50:
-            return T
 
 
 def _with_friction_input(chain):
@@ -56,7 +48,7 @@ def test_a_frictionless_chain_in_any_basis_has_the_chains_minimum_time(masses, s
     chain = cf.mass_spring_chain(masses, [stiffness] * (len(masses) - 1))
     xf = cf.rigid_translation(chain, 1.0)
     paper = cf.design_rest_to_rest(chain, xf, umax=1, num_samples=40, tf_rtol=1e-10)
-    T = _transform(chain.nstates, seed)
+    T = random_basis(chain.nstates, seed)
     res = cf.design_rest_to_rest(ct.similarity_transform(chain, T), T @ xf, umax=1,
                                  num_samples=40, tf_rtol=1e-10)
     assert isinstance(res, cf.MotionDesign) and res.success
@@ -77,7 +69,7 @@ def test_friction_on_a_named_body_is_read_alike_in_any_basis(masses, stiffness, 
     forward = [1] * 24
     here = cf.design_motion(chain, xf, umax=1, friction=friction, num_samples=24,
                             tf_rtol=1e-10, schedule=forward)
-    T = _transform(chain.nstates, seed)
+    T = random_basis(chain.nstates, seed)
     there = cf.design_motion(ct.similarity_transform(chain, T), T @ xf, umax=1,
                              friction=friction, num_samples=24, tf_rtol=1e-10,
                              schedule=forward)
@@ -427,7 +419,7 @@ def test_a_stiff_chain_in_a_random_basis_is_controllable_and_designed():
     chain = cf.mass_spring_chain([1.0, 42.424313179257325, 0.12243279745759238],
                                  [249.41896583269886, 15230.042376457219], actuated=1)
     xf = cf.rigid_translation(chain, -0.012589254117941675)
-    T = _transform(chain.nstates, 0)
+    T = random_basis(chain.nstates, 0)
     moved = ct.similarity_transform(ct.ss(chain.A, chain.B, np.eye(6), 0), T)
     assert general_plant(moved).B.shape == (6, 1)
     kw = dict(umax=9.275540410741542, num_samples=116)
