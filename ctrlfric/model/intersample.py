@@ -181,7 +181,7 @@ class IntersampleGrid:
         Exact to rounding: ``tau`` splits into ``q dt / K`` and a remainder of at most
         ``dt / K``, with ``K`` from the balanced ``[[A, B], [0, 0]]`` so that the
         remainder's exponent has a norm of at most 1/2; the row at ``q dt / K`` comes
-        from a table (:meth:`_row_table`) and the remainder's exponential is a Taylor
+        from a table (``_row_table``) and the remainder's exponential is a Taylor
         series applied to that row (vectors times the matrix, no matrix
         exponential per point).  Fractions outside ``[0, 1]`` take
         :func:`expm_batch`.

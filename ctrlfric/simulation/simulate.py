@@ -479,6 +479,8 @@ def friction_response(sys, time, inputs, friction=None, initial_state=0, *, x0=N
     FrictionResponseData
         Time points are the grid, the sub-steps and the event times; the
         ``mode`` trace and the ``events`` list give the stick/slip history.
+        Without friction (``friction`` None or zero) each interval is one exact
+        step: the time points are the grid.
 
     Raises
     ------
@@ -488,7 +490,8 @@ def friction_response(sys, time, inputs, friction=None, initial_state=0, *, x0=N
         ``ctrlfric.config`` ``'simulate.max_substeps'`` (200,000 by default,
         a minute or two of simulation) and 16 a grid interval: an input held for many
         periods of a fast mode (a grid that resolves the mode needs at most
-        8 an interval).
+        8 an interval).  A frictionless simulation has no sub-steps and no
+        such limit.
 
     Notes
     -----
