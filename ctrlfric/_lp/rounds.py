@@ -34,7 +34,9 @@ from .search import MinimumTimeSearch, Search
 __all__ = ["CutSearch", "MAX_CUT_ROUNDS", "SLIDING_SPEED", "EARLY_CUT_BAND"]
 
 #: rounds of cuts (intersample velocity, breakaway, state bounds) added and searched again
-MAX_CUT_ROUNDS = 8
+#: (a frictional 20-mass chain at N = 800 still crept backwards between samples after 8
+#: and was designed again at 1600; with up to 20 it verifies, in 46 LPs instead of 51)
+MAX_CUT_ROUNDS = 20
 #: a search that fails with breakaway rows in its LP is tried again with the body kept
 #: sliding at their samples, this many stuck tolerances above the velocity floor (the
 #: stuck rule calls a body stuck up to one)
