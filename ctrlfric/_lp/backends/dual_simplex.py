@@ -162,11 +162,9 @@ def solve_form(form, state, tf, N, exact=False, derivative=False, time_limit=Non
         _run(h, deadline)
         iterations += int(h.getInfo().simplex_iteration_count)
         status = h.getModelStatus()
-        if status == highspy.HighsModelStatus.kTimeLimit:
-            # the call's time is spent (not a failure of the grid): the budget says so
-            return None
         if status not in (highspy.HighsModelStatus.kOptimal,
-                          highspy.HighsModelStatus.kInfeasible) and not cold:
+                          highspy.HighsModelStatus.kInfeasible,
+                          highspy.HighsModelStatus.kTimeLimit) and not cold:
             # HiGHS gave up from the warm basis (status 'Unknown' seen after rows were
             # added on a badly scaled chain): once more from scratch with these rows
             cold = True
@@ -174,8 +172,9 @@ def solve_form(form, state, tf, N, exact=False, derivative=False, time_limit=Non
             _run(h, deadline)
             iterations += int(h.getInfo().simplex_iteration_count)
             status = h.getModelStatus()
-            if status == highspy.HighsModelStatus.kTimeLimit:
-                return None
+        if status == highspy.HighsModelStatus.kTimeLimit:
+            # the call's time is spent (not a failure of the grid): the budget says so
+            return None
         if status == highspy.HighsModelStatus.kInfeasible:
             # an infeasible claim is rare (the rows are elastic but for the sample
             # rows) and HiGHS was seen to make it wrongly on an ill-conditioned chain
