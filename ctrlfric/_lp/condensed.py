@@ -91,13 +91,7 @@ class _Model:
         As = self._model[0]
         i = np.asarray(i, int)
         if self.K <= POWER_TABLE_SAMPLES:
-            if self._power is None:
-                power = np.empty((self.K + 1,) + As.shape)
-                power[0] = np.eye(As.shape[0])
-                for j in range(self.K):
-                    power[j + 1] = As @ power[j]
-                self._power = power
-            return np.einsum("mn,mnp->mp", S, self._power[i])
+            return np.einsum("mn,mnp->mp", S, self._powers()[i])
         out = np.empty_like(S, dtype=float)
         for j in np.unique(i):
             at = i == j
@@ -109,17 +103,33 @@ class _Model:
         As, Bs, bias = self._model
         return condensed_final_response(As, Bs, bias, self.z0, self.N, rows)
 
+    def _powers(self):
+        """``power[i] = A^i``, ``i = 0..K`` (a short block's table), made on first use."""
+        if self._power is None:
+            As = self._model[0]
+            power = np.empty((self.K + 1,) + As.shape)
+            power[0] = np.eye(As.shape[0])
+            for j in range(self.K):
+                power[j + 1] = As @ power[j]
+            self._power = power
+        return self._power
+
     def _table(self):
-        """``(power, local)`` of a short block: ``power[i] = A^i`` and ``local[i, t] =
+        """``(power, local)`` of a short block: :meth:`_powers` and ``local[i, t] =
         A^(i-1-t) B`` for ``t < i`` (the response at step ``i`` of a block to its
         ``t``-th input), made on first use."""
         if self._local is None:
-            self.row_powers(np.zeros((0, self.z0.size)), np.zeros(0, int))  # the powers
             K = self.K
             lag = np.arange(K + 1)[:, None] - 1 - np.arange(K)[None, :]  # i - 1 - t
             self._local = np.where((lag >= 0)[:, :, None], self.P[np.clip(lag, 0, K - 1)],
                                    0.0)
-        return self._power, self._local
+        return self._powers(), self._local
+
+    def _blocked(self, w, blocks):
+        """The inputs ``w`` padded with zeros to ``blocks`` blocks, shape ``(blocks, K)``."""
+        W = np.zeros(blocks * self.K)
+        W[:self.N] = w
+        return W.reshape(blocks, self.K)
 
     def block_states(self, w, starts):
         """``Z[b, i]``: the state ``i`` steps into block ``b`` from ``starts[b]``
@@ -129,11 +139,9 @@ class _Model:
         recursion's, no FFT), long ones by the recursion itself, all blocks at once.
         """
         As, Bs, bias = self._model
-        N, K = self.N, self.K
+        K = self.K
         nb = starts.shape[0]
-        W = np.zeros(nb * K)
-        W[:N] = w
-        W = W.reshape(nb, K)
+        W = self._blocked(w, nb)
         if K <= POWER_TABLE_SAMPLES:
             power, local = self._table()
             return (np.einsum("inm,bm->bin", power, starts)
@@ -153,9 +161,7 @@ class _Model:
         starts[0] = self.z0
         if nb > 1:  # (a long block is the only one: the plant without sample rows)
             power, local = self._table()
-            W = np.zeros(nb * K)
-            W[:N] = w
-            ends = W.reshape(nb, K) @ local[K]  # each block's forced end state
+            ends = self._blocked(w, nb) @ local[K]  # each block's forced end state
             for b in range(1, nb):
                 starts[b] = power[K] @ starts[b - 1] + ends[b - 1] + self.drift[K]
         return sample_states(self.block_states(w, starts), N, K)
