@@ -238,15 +238,8 @@ def check_success(case, res):
     fr = case.friction
     bias = sign * fr.coulomb if fr is not None else 0.0
     x = propagate(A, B, res.time, res.inputs, bias)
-    target = np.r_[np.full(n, case.distance), np.zeros(n)]
-    scale = np.r_[np.full(n, L), np.full(n, L / res.tf)]
-    wrong = []
-    if np.max(np.abs(x[:, -1] - target) / scale) > 1e-6:
-        wrong.append("linear final state")
-    lo = 0.0 if case.positive else -case.umax
-    for u in (res.inputs, res.inputs_equivalent):
-        if np.max(sign * u) > case.umax * (1 + 1e-9) or np.min(sign * u) < lo - 1e-9 * case.umax:
-            wrong.append("input bounds")
+    wrong = _linear_wrong(case, x[:, -1], res.tf)
+    wrong += _bounds_wrong(case, res.inputs, res.inputs_equivalent)
     if fr is None:
         return wrong
     vel = n + case.actuated
@@ -257,13 +250,43 @@ def check_success(case, res):
     if sliding.any() and V[:, sliding].min() < -1e-8:
         wrong.append(f"sliding backwards between samples ({V[:, sliding].min():.2e} L/t_f)")
     sim = cf.simulate_friction(res.sys, res.time, res.inputs_equivalent, fr, method="ivp")
-    limit = 1e-3 if res.stuck.any() else 1e-6
-    if np.max(np.abs(sim.final_state[:n] - case.distance)) > limit * L:
-        wrong.append(f"nonlinear final position "
-                     f"{np.max(np.abs(sim.final_state[:n] - case.distance)) / L:.2e} L")
-    v = sign * sim.states[vel]
+    return wrong + _stick_slip_wrong(case, sim, res.stuck.any())
+
+
+def _linear_wrong(case, final, tf):
+    """``['linear final state']`` where ``final`` misses the rigid translation by more
+    than 1e-6 (positions by ``L``, velocities by ``L / t_f``), else ``[]``."""
+    n = len(case.masses)
+    L = abs(case.distance)
+    target = np.r_[np.full(n, case.distance), np.zeros(n)]
+    scale = np.r_[np.full(n, L), np.full(n, L / tf)]
+    return ["linear final state"] if np.max(np.abs(final - target) / scale) > 1e-6 else []
+
+
+def _bounds_wrong(case, *inputs):
+    """``['input bounds']`` where any of ``inputs`` leaves the case's bounds (1e-9 of
+    ``umax``), else ``[]``."""
+    sign = np.sign(case.distance)
+    lo = 0.0 if case.positive else -case.umax
+    for u in inputs:
+        if np.max(sign * u) > case.umax * (1 + 1e-9) or np.min(sign * u) < lo - 1e-9 * case.umax:
+            return ["input bounds"]
+    return []
+
+
+def _stick_slip_wrong(case, sim, stuck):
+    """What a stick-slip simulation ``sim`` of the case's chain misses: final positions
+    beyond 1e-6 L (1e-3 L where the body sticks), backward travel beyond 1e-6 L (the
+    stated tolerance: that of the position)."""
+    n = len(case.masses)
+    L = abs(case.distance)
+    wrong = []
+    miss = np.max(np.abs(sim.final_state[:n] - case.distance)) / L
+    if miss > (1e-3 if stuck else 1e-6):
+        wrong.append(f"nonlinear final position {miss:.2e} L")
+    v = np.sign(case.distance) * sim.states[n + case.actuated]
     back = np.sum(np.diff(sim.time) * np.maximum(0.0, -0.5 * (v[1:] + v[:-1]))) / L
-    if back > 1e-6:  # the stated tolerance: that of the position
+    if back > 1e-6:
         wrong.append(f"backward travel {back:.2e} L")
     return wrong
 
@@ -384,32 +407,13 @@ def check_success_in_basis(case, res):
     (the ZOH propagation without friction; the stick-slip simulation, method 'ivp', with
     it: final positions within 1e-6 L, 1e-3 L where the body sticks, no backward travel
     beyond 1e-6 L)."""
-    n = len(case.masses)
-    L = abs(case.distance)
-    sign = np.sign(case.distance)
     u = np.asarray(res.inputs, float)[0]
-    wrong = []
-    lo = 0.0 if case.positive else -case.umax
-    if np.max(sign * u) > case.umax * (1 + 1e-9) or np.min(sign * u) < lo - 1e-9 * case.umax:
-        wrong.append("input bounds")
-    target = np.r_[np.full(n, case.distance), np.zeros(n)]
+    wrong = _bounds_wrong(case, u)
     if case.friction is None:
         A, B = chain_matrices(case)
-        x = propagate(A, B, res.time, u, 0.0)
-        scale = np.r_[np.full(n, L), np.full(n, L / res.tf)]
-        if np.max(np.abs(x[:, -1] - target) / scale) > 1e-6:
-            wrong.append("linear final state")
-        return wrong
+        return wrong + _linear_wrong(case, propagate(A, B, res.time, u, 0.0)[:, -1], res.tf)
     sim = cf.simulate_friction(case.sys(), res.time, u, case.friction, method="ivp")
-    limit = 1e-3 if res.stuck_intervals else 1e-6
-    miss = np.max(np.abs(sim.final_state[:n] - case.distance)) / L
-    if miss > limit:
-        wrong.append(f"nonlinear final position {miss:.2e} L")
-    v = sign * sim.states[n + case.actuated]
-    back = np.sum(np.diff(sim.time) * np.maximum(0.0, -0.5 * (v[1:] + v[:-1]))) / L
-    if back > 1e-6:
-        wrong.append(f"backward travel {back:.2e} L")
-    return wrong
+    return wrong + _stick_slip_wrong(case, sim, bool(res.stuck_intervals))
 
 
 def classify_in_basis(case, seed):
