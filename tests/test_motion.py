@@ -469,3 +469,86 @@ def test_the_motor_without_names_is_not_misread():
         with pytest.raises(cf.ModelError, match="velocity='v1', input='Ff'"):
             cf.design_rest_to_rest(one_input, [0.01, 0, 0.01, 0, 0], umax=3,
                                    friction=cf.Friction(2.1, 2.1))
+
+
+@settings(max_examples=8, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(masses=st.lists(st.floats(0.1, 10.0), min_size=1, max_size=4),
+       stiffness=st.floats(1e2, 1e6), seed=st.integers(0, 10**6))
+def test_the_scales_of_a_chain_do_not_depend_on_its_basis(masses, stiffness, seed):
+    """``T`` is the chain's own in a random basis (the Markov parameters it was read from
+    lost every digit there: 2e5 s for 3 s), and an error of ``D_i`` in any one state moves
+    no position by more than ``L`` within ``T`` (an independent propagation in the
+    chain's basis at 800 points; 2 % for the scale's own grid of 16 points a period of
+    the fastest mode, which sees a peak to cos(pi / 16))."""
+    chain = cf.mass_spring_chain(masses, [stiffness] * (len(masses) - 1))
+    nx = chain.nstates
+    A = np.asarray(chain.A, float)
+    plain = ct.ss(A, chain.B, np.eye(nx), 0)
+    xf = cf.rigid_translation(chain, 0.01)
+    here = GeneralManoeuvre(plain, xf, umax=2.0)
+    Tb = random_basis(nx, seed)
+    there = GeneralManoeuvre(ct.similarity_transform(plain, Tb), Tb @ xf, umax=2.0)
+    assert there.time_scale == pytest.approx(here.time_scale, rel=1e-5)
+    if len(masses) == 1:  # a step of u on one mass: L = u t^2 / (2 m)
+        assert here.time_scale == pytest.approx(np.sqrt(2 * masses[0] * 0.01 / 2.0), rel=1e-5)
+    Ti = np.linalg.inv(Tb)
+    times = np.linspace(0.0, there.time_scale, 801)
+    for i, D in enumerate(there.state_scale):
+        error = Ti[:, i] * D  # the unit error of state i, in the chain's coordinates
+        moved = max(np.abs((expm(A * t) @ error)[:nx // 2]).max() for t in times)
+        assert moved <= 0.01 * 1.02
+
+
+def test_a_light_mass_in_a_random_basis_meets_its_target_in_the_chains_coordinates():
+    # the property suite's --bases profile (seed 7): a 79 kg mass pushed through a 0.18 kg
+    # one; the reach of the light mass's velocity (10 m/s) had been the state scale, so the
+    # design's 1e-9 check stood for 1.4e-6 L in the chain's own coordinates
+    from oracles import Case, classify_in_basis
+
+    case = Case(masses=[79.43282347242814, 0.18095882151306517], springs=[1000.0],
+                dampers=[1.3567174717918047], actuated=1, distance=0.0017856487602815158,
+                umax=7.724515041489234, static=0.0, coulomb=0.0, positive=False,
+                desensitize=None, num_samples=60)
+    for seed in range(2):
+        outcome, detail, res, _ = classify_in_basis(case, seed)
+        assert outcome == "verified", detail
+        assert res.tf_certified
+
+
+def test_a_stiff_chain_in_a_random_basis_is_designed_on_accurate_flows():
+    # 1 : 1.23 kg on 4.3e5 N/m, N = 45: expm of the matrix as given missed one interval's
+    # flow by 1e-5 of its size, and the stick-slip check refused a design 3e-6 L off its
+    # target; before the time scale was read from step responses, the search had refused at
+    # t_f = 1e5 s.  Judged in the chain's coordinates (tests/oracles.py)
+    from oracles import Case, classify_in_basis
+
+    case = Case(masses=[1.0, 1.228888839287456], springs=[434744.2981958065], dampers=[0.0],
+                actuated=1, distance=-0.5239583902256473, umax=7.678292324243497,
+                static=0.0, coulomb=0.0, positive=False, desensitize=None, num_samples=45)
+    outcome, detail, res, _ = classify_in_basis(case, 4)
+    assert outcome == "verified", detail
+
+
+def test_a_weakly_moved_mode_is_controllable_and_a_decoupled_one_is_not():
+    # a 19 kg mass pushed through a 9.3 N s/m damper moves its 300 rad/s mode by 5e-10 of
+    # the PBH matrix's size in a random basis (it had been refused at 1e-9); a decoupled
+    # mode reads 1e-17 in any basis and is still refused
+    from ctrlfric.model.general import controllable
+
+    chain = cf.mass_spring_chain([19.01004370229519, 1.0, 0.1694004121147944,
+                                  5.870913157305731],
+                                 [622.2988787968147, 9044.479655146844, 5366.997183505604],
+                                 dampers=[0.04717417478503643, 9.33254300796991,
+                                          0.08500753181727083])
+    A, B = np.asarray(chain.A, float), np.asarray(chain.B, float)
+    for seed in range(20):
+        Tb = random_basis(8, seed)
+        assert controllable(Tb @ A @ np.linalg.inv(Tb), Tb @ B) == []
+    spare = np.zeros((10, 10))
+    spare[:8, :8], spare[8:, 8:] = A, [[0.0, 1.0], [-300.0**2, -0.1]]
+    Bs = np.r_[B.ravel(), 0.0, 0.0][:, None]
+    for seed in range(5):
+        Tb = random_basis(10, seed)
+        lost = controllable(Tb @ spare @ np.linalg.inv(Tb), Tb @ Bs)
+        assert len(lost) == 2 and abs(abs(lost[0].imag) - 300.0) < 1e-3

@@ -29,16 +29,16 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.linalg import expm
 from scipy.optimize import minimize_scalar
 
 from ..exceptions import SolverError
+from ..model.exponential import zoh_flows
 from ..model.intersample import MAX_POINTS, POINTS_PER_PERIOD, fastest_period
 from ..model.schedule import STUCK
 from .backends.highs import solve_standard
 from .backends.standard_form import LinearProgram, run_standard
 
-__all__ = ["ScheduleLP", "ScheduleSolution", "mode_flows", "FEASIBLE_SIGMA"]
+__all__ = ["ScheduleLP", "ScheduleSolution", "FEASIBLE_SIGMA"]
 
 #: a final-state error (scaled by D) up to this counts as reaching the target
 FEASIBLE_SIGMA = 1e-9
@@ -64,19 +64,6 @@ def _highs(method):
     if method == "highs-ds":
         return solve_standard
     return lambda lp, tol, **kw: solve_standard(lp, tol, method=method, **kw)
-
-
-def mode_flows(A, B, taus):
-    """``(Phi(tau), Gamma(tau))`` of the ZOH model ``(A, B)`` at each ``tau``."""
-    n, m = A.shape[0], B.shape[1]
-    aug = np.zeros((n + m, n + m))
-    aug[:n, :n] = A
-    aug[:n, n:] = B
-    out = []
-    for tau in taus:
-        E = expm(aug * tau)
-        out.append((E[:n, :n], E[:n, n:]))
-    return out
 
 
 @dataclass
@@ -135,7 +122,7 @@ class ScheduleLP:
             P = _row_points(dt, self.period) if plant.frictional else 1
             taus = dt * np.arange(1, P + 1) / P
             A, B = self._model(mode)
-            hit = mode_flows(A, B, taus)
+            hit = zoh_flows(A, B, taus)
             if len(self._flows) > 256:
                 self._flows.clear()
             self._flows[key] = hit
@@ -313,7 +300,7 @@ class ScheduleLP:
 
     def _dense_rows(self, tf, N, mode, fracs):
         """:meth:`_point_rows` at the fractions ``fracs`` of an interval of ``mode``."""
-        return self._point_rows(mode_flows(*self._model(mode),
+        return self._point_rows(zoh_flows(*self._model(mode),
                                            tf / N * np.asarray(fracs, float)))
 
     def add_cuts(self, tf, N, schedule, x):

@@ -28,8 +28,9 @@ import numpy as np
 from scipy.optimize import Bounds, LinearConstraint, milp
 
 from ..exceptions import SolverError
+from ..model.exponential import zoh_flows
 from ..model.schedule import BACKWARD, FORWARD, MotionSchedule
-from .schedule import _Rows, mode_flows
+from .schedule import _Rows
 
 __all__ = ["SignMILP"]
 
@@ -82,7 +83,7 @@ class SignMILP:
         dt = tf / N
         P = min(len(lp.flows(tf, N, FORWARD)), MILP_POINTS)
         taus = dt * np.arange(1, P + 1) / P
-        flows = mode_flows(plant.A, np.column_stack([plant.B, plant.friction_column]), taus)
+        flows = zoh_flows(plant.A, np.column_stack([plant.B, plant.friction_column]), taus)
         Phi, Gam = flows[-1]
         Pz = Phi * D[None, :] / D[:, None]
         G = np.column_stack([Gam[:, :nu] * s[None, :], Gam[:, nu] * fs]) / D[:, None]

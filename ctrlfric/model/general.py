@@ -130,7 +130,12 @@ class GeneralPlant:
         return u, float(residual / scale) if scale > 0 else float(residual)
 
 
-def controllable(A, B, rtol=1e-9):
+#: a mode is lost where the PBH matrix's smallest singular value is below this share of
+#: its largest (see :func:`controllable`)
+PBH_RTOL = 1e-12
+
+
+def controllable(A, B, rtol=PBH_RTOL):
     """The PBH test: ``rank [A - lambda I, B] = n`` at every eigenvalue of ``A``.
 
     Returns the eigenvalues (as a list) at which the rank drops.  The test runs on
@@ -139,7 +144,10 @@ def controllable(A, B, rtol=1e-9):
     velocities, a stiff spring against a light input) do not read as a lost rank:
     random two- to four-mass chains in random bases, stiffness up to 1e6 N/m, were
     refused by the plain test at ``rtol`` 1e-9 where their smallest singular value is
-    5e-9 to 3e-6 of the largest this way.
+    5e-9 to 3e-6 of the largest this way.  ``PBH_RTOL`` (1e-12) sits between the two
+    kinds of mode seen in random bases: a mode no input reaches reads 1e-17 to 5e-17, a
+    weakly moved one 2.5e-9 (a chain on 1e6 N/m springs) and 5e-10 (the 300 rad/s mode of
+    a 19 kg mass pushed through a 9.3 N s/m damper).
 
     Examples
     --------

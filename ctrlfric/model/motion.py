@@ -6,22 +6,30 @@ control, end states that are equilibria (with the controls that hold them),
 the move length ``L`` (the largest change of an output), the time scale ``T``
 and a state scale that does not depend on the state basis.
 
-The state scale is ``D_i = sqrt(u^T (W_T)_ii T)`` with ``W_T`` the
-controllability Gramian over ``T`` of the controls scaled by their spans,
-raised to the end states' own size: the size state ``i`` reaches under inputs
-of full size over ``T``.  In a modal (or any other) basis every state is then
-of order one in the LP, as positions and velocities are in the paper's
-``[q; qdot]`` basis scaled by ``L`` and ``L / T``.
+The state scale ``D_i`` is the smaller of two sizes, raised to a thousandth of
+the end states' size (``END_STATE_SCALES``: the LP's absolute tolerance keeps
+its digits on a move far from the origin).  One is the reach
+``sqrt(u^T (W_T)_ii T)``, with ``W_T`` the controllability Gramian over ``T`` of
+the controls scaled by their spans: the size state ``i`` reaches under inputs of
+full size over ``T``.  The other is ``L / O_i``, where ``O_i`` is the largest
+move within ``T`` of an output the manoeuvre changes, in the free response from
+a unit value of state ``i``.  An error of ``D_i`` in state ``i`` then moves no
+such output by more than ``L`` within ``T``, in any basis: in the paper's
+``[q; qdot]`` basis it is ``L`` for a position and about ``L / T`` for a
+velocity (the paper engine's scaling).  In a random basis of a stiff chain the
+reach alone (1e2-1e3 ``L``, a light mass's velocity under full force) had let a
+1e-9 check stand for 1.4-4e-6 ``L``.  The accuracy a user gets: the final state
+within ``verify.linear_rtol`` of ``D`` per state, that is each changed output
+within that share of ``L`` times the number of states, at rest.
 """
 
 from dataclasses import dataclass, field
-from math import factorial
 
 import numpy as np
-from scipy.linalg import expm
 
 from ..exceptions import CtrlfricError, ModelError
 from ..validation import finite_array, state_vector
+from .exponential import SLOW_MODE_RTOL, zoh_flows
 from .friction import Friction, FrictionForces
 from .general import GeneralPlant, general_plant
 
@@ -29,10 +37,18 @@ __all__ = ["GeneralManoeuvre", "MOTIONS", "needs_general_design"]
 
 #: ``motion=`` values: the paper's forward-only class, or any motion
 MOTIONS = ("forward", "any")
-#: intervals of the quadrature of the controllability Gramian (the state scale)
+#: fewest intervals of the quadrature of the state scale (the Gramian and the free response)
 GRAMIAN_POINTS = 200
-#: modes slower than this fraction of |A| are rigid-body modes (no period)
-SLOW_MODE_RTOL = 1e-6
+#: ... and at least this many a period of the fastest mode, ...
+SCALE_POINTS_PER_PERIOD = 16
+#: ... up to this many
+MAX_GRAMIAN_POINTS = 2000
+#: the state scale is at least the end states' size over this
+END_STATE_SCALES = 1e3
+#: decades of ``t`` the time scale's step reach is searched over (either way)
+REACH_SPAN = 40
+#: bisections of the time at which a step reaches an output's change
+REACH_BISECTIONS = 20
 #: largest relative residual of ``A x + B u = 0`` at an end state
 EQUILIBRIUM_RTOL = 1e-9
 
@@ -90,52 +106,111 @@ def _per_control(value, m, name, default=None):
     return arr
 
 
-def _time_scale(plant, change, span):
-    """``T``: the larger of half the slowest mode's period and the time the outputs take
-    to make their changes ``change`` at full input through their relative degrees ``r``
-    (``(r! |c_i| / a_i)^(1/r)``, the slowest of the outputs that change; a velocity
-    output that starts and ends at rest does not count)."""
-    A, B = plant.A, plant.B
+def _step_reach(plant, span, t):
+    """Per output, how far a step of every control at full size (each in its better sense)
+    moves it by time ``t``: ``sum_j |C Gamma_j(t)| span_j`` with ``Gamma(t)`` the ZOH
+    input matrix over ``t`` (one matrix exponential, so the basis does not matter)."""
+    return np.abs(_outputs(plant) @ zoh_flows(plant.A, plant.B, [t])[0][1]) @ span
+
+
+def _outputs(plant):
+    """The plant's ``C`` (the identity where it has no outputs)."""
     C = np.asarray(plant.sys.C, float)
-    if not C.shape[0]:
-        C = np.eye(A.shape[0])
+    return C if C.shape[0] else np.eye(plant.A.shape[0])
+
+
+def _moved_outputs(plant, move):
+    """The rows of ``C`` whose outputs the manoeuvre ``move`` changes (those of the states
+    it changes where it changes no output): a velocity output at rest at both ends is no
+    measure of a position's error."""
+    C = _outputs(plant)
+    change = np.abs(C @ move)
+    if not change.max() > 0:
+        C, change = np.eye(move.size), np.abs(move)
+    return C[change > 1e-12 * change.max()]
+
+
+def _time_scale(plant, change, span):
+    """``T``: the larger of half the slowest mode's period and the time a step of the
+    controls at full size takes to move the outputs by their changes ``change`` (the
+    slowest of the outputs that change; a velocity output that starts and ends at rest
+    does not count, nor one a step never moves that far within ``REACH_SPAN`` decades).
+
+    The step's reach is computed by one matrix exponential per ``t`` tried (doubling,
+    then ``REACH_BISECTIONS`` bisections), not from Markov parameters ``C A^r B``: in a
+    state basis that mixes stiff modes those lose every digit to rounding (a 3-mass
+    chain in a random basis read a relative degree of 2 for its far mass from a
+    rounding error of 1e-10 and took ``T`` = 2e5 s for 1.2 s)."""
+    A = plant.A
     w = np.abs(np.linalg.eigvals(A))
     # rigid-body modes: eigenvalues of a nilpotent block in another basis are only zero to
     # the square root of rounding (1e-8 |A|), so modes below 1e-6 |A| count as rigid
     slow = w[w > SLOW_MODE_RTOL * max(np.linalg.norm(A, 2), 1e-300)]
     half_period = float(np.pi / slow.min()) if slow.size else 0.0
+    target = np.abs(change)
+    pending = target > 1e-12 * target.max()
+    if not pending.any():
+        return half_period
+    fast = float(w.max()) if w.size else 0.0
+    t = 1.0 / fast if fast > 0 else 1.0
     reach = 0.0
-    power = B * span[None, :]
-    pending = np.abs(change) > 1e-12 * np.abs(change).max()
-    for r in range(1, A.shape[0] + 1):
-        gains = np.abs(C @ power).sum(axis=1)
-        moved = pending & (gains > 1e-12 * np.abs(C).max() * np.abs(power).max())
-        for i in np.flatnonzero(moved):
-            reach = max(reach, (factorial(r) * abs(change[i]) / gains[i]) ** (1.0 / r))
-        pending &= ~moved
+    # the first doubling of t at which each pending output is reached, then bisection
+    for _ in range(2 * REACH_SPAN):  # shrink until none is reached yet
+        if not np.any(_step_reach(plant, span, t)[pending] >= target[pending]):
+            break
+        t *= 0.5
+    lo = t
+    for _ in range(4 * REACH_SPAN):
         if not pending.any():
             break
-        power = A @ power
-    return max(half_period, reach)
+        t = 2.0 * lo
+        reached = pending & (_step_reach(plant, span, t) >= target)
+        for i in np.flatnonzero(reached):
+            a, b = lo, t
+            for _ in range(REACH_BISECTIONS):
+                mid = 0.5 * (a + b)
+                a, b = (a, mid) if _step_reach(plant, span, mid)[i] >= target[i] else (mid, b)
+            reach = max(reach, b)
+        pending &= ~reached
+        lo = t
+    return max(half_period, reach) if reach > 0 else (half_period or 1.0)
 
 
-def _state_scale(plant, span, T, x0, xf):
-    """The basis-free state scale of the module notes."""
+def _state_scale(plant, span, T, x0, xf, length):
+    """The basis-free state scale of the module notes: per state the smaller of its
+    reach ``sqrt(u^T (W_T)_ii T)`` and ``L / O_i``, with ``O_i`` the largest move (over
+    ``[0, T]``) of an output that the manoeuvre changes in the free response from a unit
+    value of that state, raised to the end states' size over ``END_STATE_SCALES``."""
     Bs = plant.B * span[None, :]
-    # trapezoidal rule on GRAMIAN_POINTS intervals: the scale needs the size, not digits
-    # (Van Loan's exponential overflows where the plant has fast stable modes)
-    step = expm(plant.A * (T / GRAMIAN_POINTS))
+    C = _moved_outputs(plant, xf - x0)
+    # trapezoidal rule on GRAMIAN_POINTS or more intervals (SCALE_POINTS_PER_PERIOD a
+    # period of the fastest mode, up to MAX_GRAMIAN_POINTS): the scale needs the size, not
+    # digits (Van Loan's exponential overflows where the plant has fast stable modes); a
+    # grid of p points a period sees a mode's peak to cos(pi / p), 2 % at 16
+    fastest = float(np.abs(np.linalg.eigvals(plant.A)).max())
+    points = int(np.clip(np.ceil(SCALE_POINTS_PER_PERIOD * T * fastest / (2 * np.pi)),
+                         GRAMIAN_POINTS, MAX_GRAMIAN_POINTS))
+    step = zoh_flows(plant.A, Bs, [T / points])[0][0]
     F = Bs.copy()
     W = 0.5 * F @ F.T
-    for j in range(1, GRAMIAN_POINTS + 1):
+    free = np.eye(plant.A.shape[0])
+    seen = np.abs(C).max(axis=0)
+    for j in range(1, points + 1):
         F = step @ F
-        W += (0.5 if j == GRAMIAN_POINTS else 1.0) * F @ F.T
-    W *= T / GRAMIAN_POINTS
+        W += (0.5 if j == points else 1.0) * F @ F.T
+        free = step @ free
+        seen = np.maximum(seen, np.abs(C @ free).max(axis=0))
+    W *= T / points
     reach = np.sqrt(np.clip(np.diag(W), 0.0, None) * T)
-    size = np.maximum(np.abs(x0), np.abs(xf))
-    scale = np.maximum(reach, size)
-    top = scale.max()
-    return np.where(scale > 1e-12 * top, scale, top)
+    # an error of D_i in state i moves no output by more than L within T
+    with np.errstate(divide="ignore"):
+        observed = np.where(seen > 0, length / seen, np.inf)
+    # an end state far from the origin (a move of 1 mm at 100 m) would leave the LP's
+    # absolute tolerance no digits: no end state is more than END_STATE_SCALES scales
+    size = np.maximum(np.abs(x0), np.abs(xf)) / END_STATE_SCALES
+    scale = np.maximum(np.minimum(reach, observed), size)
+    top = scale[np.isfinite(scale)].max()
+    return np.where(np.isfinite(scale) & (scale > 1e-12 * top), scale, top)
 
 
 @dataclass(frozen=True, eq=False)
@@ -247,7 +322,7 @@ class GeneralManoeuvre(FrictionForces):
         put(self, "direction", direction)
         T = _time_scale(plant, change if C.shape[0] else xf - x0, self.span)
         put(self, "time_scale", T)
-        put(self, "state_scale", _state_scale(plant, self.span, T, x0, xf))
+        put(self, "state_scale", _state_scale(plant, self.span, T, x0, xf, length))
 
     def _bounds(self, plant):
         put = object.__setattr__

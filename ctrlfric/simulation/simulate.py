@@ -30,11 +30,11 @@ from time import perf_counter
 import control as ct
 import numpy as np
 from scipy.integrate import solve_ivp
-from scipy.linalg import expm
 from scipy.optimize import brentq
 
 from ..config import get
 from ..exceptions import CtrlfricError, VerificationError
+from ..model.exponential import zoh_flows
 from ..model.friction import Friction
 from ..model.general import general_plant
 from ..model.plant import frictional_plant
@@ -239,12 +239,7 @@ class _ExactFlow:
         key = (mode, tau)
         hit = self.cache.get(key)
         if hit is None:
-            nx = self.nx
-            aug = np.zeros((2 * nx, 2 * nx))
-            aug[:nx, :nx] = self.modes.matrix(mode)
-            aug[:nx, nx:] = np.eye(nx)
-            E = expm(aug * tau)
-            hit = (E[:nx, :nx], E[:nx, nx:])
+            hit = zoh_flows(self.modes.matrix(mode), np.eye(self.nx), [tau])[0]
             if len(self.cache) >= 4096:
                 self.cache.clear()
             self.cache[key] = hit

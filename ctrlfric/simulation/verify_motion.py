@@ -18,9 +18,9 @@ manoeuvre's basis-free state scale ``D``.
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import expm
 
 from ..config import get
+from ..model.exponential import zoh_flows
 from ..model.schedule import STUCK
 from .simulate import friction_response
 from .verify import acceptance_thresholds
@@ -89,15 +89,7 @@ def sliding_flow(plant, tau):
 
 
 def _flow(A, B, bf, tau):
-    n, m = B.shape
-    cols = m + (bf is not None)
-    aug = np.zeros((n + cols, n + cols))
-    aug[:n, :n] = A
-    aug[:n, n:n + m] = B
-    if bf is not None:
-        aug[:n, n + m] = bf
-    E = expm(aug * tau)
-    return E[:n, :n], E[:n, n:]
+    return zoh_flows(A, B if bf is None else np.column_stack([B, bf]), [tau])[0]
 
 
 def propagate_schedule(plant, time, inputs, modes, coulomb, initial_state, points=1):

@@ -176,8 +176,10 @@ cplt = exact.plot()
 #   the body at its samples with a constant friction force).  The final schedule on
 #   `N` intervals is a local optimum of the moves.
 # * Every design is verified: the propagation of the input under its schedule
-#   (final state within 1e-6 of the basis-free state scale, at most 1e-9 `L` of
-#   travel against the schedule on 64 points an interval, friction able to hold the
+#   (final state within 1e-6 of the basis-free state scale: per state the size whose
+#   error moves no output the move changes by more than `L` within `T`, so that a
+#   position is judged by `L` and a velocity by about `L / T` in any basis; at most
+#   1e-9 `L` of travel against the schedule on 64 points an interval, friction able to hold the
 #   stuck body), and the stick-slip simulation, which is given the input only and
 #   whose final state must be within 1e-6 (1e-3 where the body sticks after moving).
 # * The schedule LP's rows hold at points of every interval and, as cuts, at the
