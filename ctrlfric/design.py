@@ -634,9 +634,10 @@ def _result(manoeuvre, augmentation, policy, search, settings, started, cut_roun
     # where the sample interval spans half the fastest period, feasibility is not monotone
     # in t_f (a random 2-mass chain at N = 100: feasible at 1.107-1.1125 s, infeasible at
     # 1.113-1.1165 s, feasible again from 1.117 s): a bracket certifies nothing there
+    # (and a design that fails its verification certifies nothing either)
     certified = objective == "time" and bool(
         search.tf - search.lower <= 1.01 * settings.tf_rtol * search.tf) and \
-        not _sampling_hint(manoeuvre.plant, search.tf, N)
+        not _sampling_hint(manoeuvre.plant, search.tf, N) and verification.passed
     return DesignResult(
         manoeuvre=manoeuvre, augmentation=augmentation, search=search,
         verification=verification, num_samples=N,

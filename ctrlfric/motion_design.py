@@ -226,7 +226,8 @@ def design_motion(sys, final_state=None, initial_state=0, *, umax, umin=None, fr
                     breakaway_margin=get("design.breakaway_margin")
                     if breakaway_margin is None else float(breakaway_margin))
     solves = 5 * get("design.max_lp_solves") if max_lp_solves is None else int(max_lp_solves)
-    budget = Budget(solves, get("design.max_seconds"), start=started, what="the motion search")
+    budget = Budget(solves, get("design.max_seconds"), start=started, what="the motion search",
+                    advice="raise it, or try another num_samples")
     T = man.time_scale
     tried, milp_info = [], None
     if schedule is not None:

@@ -26,7 +26,7 @@ class MotionDesign(Result):
         Final time, and a time at which the design's schedule cannot reach
         the target (its certified bracket).
     tf_certified : bool
-        The bracket is within ``tf_rtol``.
+        The bracket is within ``tf_rtol`` and the design passed its verification.
     num_samples, dt : int, float
     time : ndarray, shape (N + 1,)
     inputs : ndarray, shape (ncontrols, N)
@@ -73,7 +73,10 @@ class MotionDesign(Result):
         sol = design.solution
         self.tf = float(design.tf)
         self.tf_lower = float(design.tf_lower)
-        self.tf_certified = bool(design.tf - design.tf_lower <= tf_rtol * design.tf * (1 + 1e-9))
+        # a design that fails its verification certifies nothing (a frictionless 3-mass
+        # chain in a random basis was "certified" at 23,032 s with success False)
+        self.tf_certified = verification.passed and bool(
+            design.tf - design.tf_lower <= tf_rtol * design.tf * (1 + 1e-9))
         self.num_samples = sol.inputs.shape[1]
         self.dt = self.tf / self.num_samples
         self.time = np.linspace(0.0, self.tf, self.num_samples + 1)

@@ -95,7 +95,8 @@ class DesignResult(Result):
         whether it stops or not; NaN where no lower bound was established.
     tf_certified : bool
         ``tf - tf_lower <= tf_rtol * tf`` with the sample interval at most
-        half the fastest period (feasibility is monotone in ``t_f``); False
+        half the fastest period (feasibility is monotone in ``t_f``) and the
+        design passed its verification; False when the verification failed, or
         when solver trouble, the LP budget or the breakaway rows left a
         wider bracket (``tf`` is then a verified, feasible time, not
         certified minimal to ``tf_rtol``).

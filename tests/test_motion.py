@@ -528,6 +528,9 @@ def test_a_stiff_chain_in_a_random_basis_is_designed_on_accurate_flows():
                 static=0.0, coulomb=0.0, positive=False, desensitize=None, num_samples=45)
     outcome, detail, res, _ = classify_in_basis(case, 4)
     assert outcome == "verified", detail
+    # the LP's final rows are on the inputs: the input's own final state meets them to
+    # the flows' accuracy (3e-8 of D), not to the state equations' summed residuals
+    assert res.verification.linear_error < 1e-7
 
 
 def test_a_weakly_moved_mode_is_controllable_and_a_decoupled_one_is_not():
@@ -552,3 +555,129 @@ def test_a_weakly_moved_mode_is_controllable_and_a_decoupled_one_is_not():
         Tb = random_basis(10, seed)
         lost = controllable(Tb @ spare @ np.linalg.inv(Tb), Tb @ Bs)
         assert len(lost) == 2 and abs(abs(lost[0].imag) - 300.0) < 1e-3
+    # the 1441 rad/s mode of a 5-mass chain on a 6e5 N/m spring reads 6e-13 to 1e-11
+    five = cf.mass_spring_chain([0.3125264489605366, 0.4234711735036498, 0.3406094133544549,
+                                 0.7340139068276935, 0.49286889513686943],
+                                [473.76374508529614, 35178.029488811, 362.1853937258111,
+                                 612083.9042231234],
+                                dampers=[0.015857094049456417, 0.20634310682594054,
+                                         0.3125264489605366, 1.2042736489038428], actuated=1)
+    A, B = np.asarray(five.A, float), np.asarray(five.B, float)
+    for seed in range(3):
+        Tb = random_basis(10, seed)
+        assert controllable(Tb @ A @ np.linalg.inv(Tb), Tb @ B) == []
+
+
+def test_a_stalled_dual_simplex_hands_the_schedule_lp_to_the_interior_point(monkeypatch):
+    """The dual simplex gets ``SIMPLEX_ITERATIONS_PER_SIZE`` iterations per row and column
+    (it had stalled for a whole 60 s budget on one schedule LP it solves in 1,100
+    iterations next door); capped at a few, the interior point answers with the same
+    reach measure."""
+    import ctrlfric._lp.schedule as schedule_lp
+
+    chain = cf.mass_spring_chain([1.0, 2.0], 50.0)
+    man = GeneralManoeuvre(chain, cf.rigid_translation(chain, 0.01), umax=1.0,
+                           friction=cf.Friction(0.2, 0.1))
+    forward = cf.MotionSchedule.constant(1, 30)
+    sigmas = []
+    for tf in (0.3, 1.5):  # out of reach, and within it
+        free = schedule_lp.ScheduleLP(man)._solve_once(tf, 30, forward, None)[0]
+        seen = []
+
+        def recorded(*args, run=schedule_lp.run_standard, seen=seen, **kw):
+            out = run(*args, **kw)
+            seen.append(out.status)
+            return out
+
+        with monkeypatch.context() as patch:
+            patch.setattr(schedule_lp, "SIMPLEX_ITERATIONS_PER_SIZE", 1e-3)
+            patch.setattr(schedule_lp, "run_standard", recorded)
+            capped = schedule_lp.ScheduleLP(man)._solve_once(tf, 30, forward, None)[0]
+        assert seen[0] == "failed" and len(seen) == 2  # the simplex stopped, then the IPM
+        assert capped == pytest.approx(free, abs=1e-8)
+        sigmas.append(capped)
+    assert sigmas[0] > 1e-3 and sigmas[1] <= schedule_lp.FEASIBLE_SIGMA
+
+
+def test_a_general_search_out_of_time_gives_advice_it_can_take():
+    """design_motion has no ``solver=``: its time-limit message names the config key and
+    ``num_samples``, not the paper engine's solvers."""
+    chain = cf.mass_spring_chain([1.0, 2.0], 50.0)
+    with cf.config.use(**{"design.max_seconds": 1e-6}), \
+            pytest.raises(cf.SolverError, match="motion search stopped at its time limit") as err:
+        cf.design_motion(chain, cf.rigid_translation(chain, 0.01), umax=1.0,
+                         friction=cf.Friction(0.2, 0.1), num_samples=30)
+    assert "design.max_seconds" in str(err.value) and "num_samples" in str(err.value)
+    assert "solver=" not in str(err.value)
+
+
+def test_a_design_that_fails_its_verification_is_not_certified():
+    chain = cf.mass_spring_chain([1.0, 2.0], 50.0)
+    kw = dict(umax=1.0, num_samples=30)
+    xf = cf.rigid_translation(chain, 0.01)
+    good = cf.design_motion(ct.ss(chain.A, chain.B, np.eye(4), 0), xf, **kw)
+    assert good.success and good.tf_certified
+    with cf.config.use(**{"verify.linear_rtol": 1e-30}), \
+            pytest.warns(cf.VerificationWarning):
+        bad = cf.design_motion(ct.ss(chain.A, chain.B, np.eye(4), 0), xf, **kw)
+        paper = cf.design_rest_to_rest(chain, xf, **kw)
+    assert not bad.success and not bad.tf_certified
+    assert bad.tf == pytest.approx(good.tf, rel=1e-12)  # the same bracket, not certified
+    assert not paper.success and not paper.tf_certified
+
+
+def test_the_schedule_lp_retries_without_presolve_where_highs_fails(monkeypatch):
+    """HiGHS answered "Solve error" by both methods on one schedule LP that it solves
+    without presolve: the LP is tried a third time that way before the search gives up."""
+    import ctrlfric._lp.schedule as schedule_lp
+    from ctrlfric._lp.backends.standard_form import LPOutcome
+
+    chain = cf.mass_spring_chain([1.0, 2.0], 50.0)
+    man = GeneralManoeuvre(chain, cf.rigid_translation(chain, 0.01), umax=1.0,
+                           friction=cf.Friction(0.2, 0.1))
+    forward = cf.MotionSchedule.constant(1, 30)
+    free = schedule_lp.ScheduleLP(man)._solve_once(1.5, 30, forward, None)[0]
+    real = schedule_lp.solve_standard
+    calls = []
+
+    def flaky(lp, tol, presolve=True, **kw):
+        calls.append(presolve)
+        if presolve:
+            return LPOutcome("failed", None, np.nan, "(HiGHS Status 4: Solve error)", 0)
+        return real(lp, tol, presolve=presolve, **kw)
+
+    monkeypatch.setattr(schedule_lp, "solve_standard", flaky)
+    assert schedule_lp.ScheduleLP(man)._solve_once(1.5, 30, forward, None)[0] == \
+        pytest.approx(free, abs=1e-8)
+    assert calls == [True, True, False]
+    monkeypatch.setattr(schedule_lp, "solve_standard",
+                        lambda lp, tol, **kw: LPOutcome("failed", None, np.nan, "Solve error", 0))
+    with pytest.raises(cf.SolverError, match="HiGHS failed on the schedule LP"):
+        schedule_lp.ScheduleLP(man)._solve_once(1.5, 30, forward, None)
+
+
+def test_a_stiff_chain_with_friction_is_read_in_any_basis():
+    # the --bases profile (seed 11): a 70 kg mass on a 7e5 N/m spring, |A| = 1e7 in a
+    # random basis; its body's position row had a residual of 1e-9 of |c_v| (eps |A| |c_q|)
+    # and was refused as "not the derivative of a position", and holding the rigid
+    # translation with u = 0 read 2e-9 N, "outside the bounds" of [-umax, 0]
+    from oracles import Case, in_random_basis
+
+    case = Case(masses=[69.67687449407785, 1.000002302587744, 1.0, 1.0000000000000022,
+                        9.33254300796991, 0.6309573444801932],
+                springs=[711481.6736188577, 100.0023026116027, 358797.6710515394,
+                         358797.6710515394, 10242.997394022572],
+                dampers=[0.11703832423677597, 0.6309573444801932, 1.739281695557546,
+                         5.168839706029062, 1.5781603108648035], actuated=0, distance=-1.0,
+                umax=27.369930548539582, static=1.5, coulomb=1.0, positive=True,
+                desensitize=None, num_samples=100)
+    xf = np.r_[np.full(6, -1.0), np.zeros(6)]
+    for seed in range(15, 30):
+        sys, Tb, friction = in_random_basis(case, seed)
+        man = GeneralManoeuvre(sys, Tb @ xf, umax=0.0, umin=-case.umax, friction=friction)
+        # the position row is the pushed mass's position, read back in the chain's basis
+        # (to 1e-7: the row is found by least squares against |A| = 1e7)
+        assert man.plant.position_row @ Tb == pytest.approx(np.eye(12)[0], abs=1e-7)
+    spring = ct.ss([[0.0, 1.0], [-4.0, 0.0]], [[0.0], [1.0]], np.eye(2), 0)
+    with pytest.raises(cf.CtrlfricError, match="outside the bounds"):  # needs u = 4
+        GeneralManoeuvre(spring, [1.0, 0.0], umax=1.0)

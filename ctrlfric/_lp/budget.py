@@ -28,6 +28,11 @@ class OutOfTime(SolverError):
     """The wall-time budget is spent."""
 
 
+#: the time-limit advice of the paper engine's searches
+PAPER_ADVICE = ("the LP solver is struggling with this plant: try solver='highs' or a "
+                "different num_samples")
+
+
 class Budget:
     """LP solves and seconds left, from a start time.
 
@@ -41,6 +46,9 @@ class Budget:
         ``time.perf_counter()`` value the seconds count from (default: now).
     what : str, optional
         What spends it, for the messages.
+    advice : str, optional
+        What the time-limit message tells the user to try (default: the paper
+        engine's solvers and ``num_samples``).
 
     Examples
     --------
@@ -54,8 +62,10 @@ class Budget:
     the minimum-time search used its budget of 2 LPs without converging
     """
 
-    def __init__(self, max_solves, seconds, start=None, what="the minimum-time search"):
+    def __init__(self, max_solves, seconds, start=None, what="the minimum-time search",
+                 advice=PAPER_ADVICE):
         self.max_solves = max_solves
+        self.advice = advice
         self.seconds = None if seconds is None else float(seconds)
         self.start = time.perf_counter() if start is None else float(start)
         self.what = what
@@ -98,8 +108,7 @@ class Budget:
         if self.expired():
             raise OutOfTime(f"{self.what} stopped at its time limit of {self.seconds:g} s "
                             f"after {self.used} LPs (ctrlfric.config 'design.max_seconds'); "
-                            "the LP solver is struggling with this plant: try "
-                            "solver='highs' or a different num_samples")
+                            f"{self.advice}")
 
     def spend(self):
         """Count one LP; raise :class:`OutOfSolves` or :class:`OutOfTime` instead when

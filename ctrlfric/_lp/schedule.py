@@ -18,11 +18,19 @@ rest-to-rest problem is linear (friction is known on every interval):
   samples and the points between them;
 * bounds per control (Eq. 13); ``x_0`` and ``x_N`` fixed (Eq. 5).
 
-Variables are scaled (states by ``D`` of
-:class:`~ctrlfric.model.motion.GeneralManoeuvre`, controls by their spans),
+Variables are scaled (states by the ``variable_scale`` of
+:class:`~ctrlfric.model.motion.GeneralManoeuvre`, controls by their spans; the
+final state's error ``sigma`` in its accuracy scale ``D``, ``state_scale``),
 rows by their largest coefficient, and the LP is solved by HiGHS's dual simplex
-with absolute tolerance ``tol`` (1e-9 by default): the scaled final state is
-exact to that, whatever the size of the move and the state basis.
+with absolute tolerance ``tol`` (1e-9 by default; the interior point where the
+simplex stalls past ``SIMPLEX_ITERATIONS_PER_SIZE``).  Each row holds to ``tol``
+whatever the size of the move.  The final-state rows are written on the inputs, so
+the input's own final state meets ``sigma`` to that and to the accuracy of the
+flows (:func:`ctrlfric.model.exponential.zoh_flows`: 3e-8 of ``D`` on a stiff
+2-mass chain in a random basis at N = 45; written through the state variables it
+had been 2.4e-6 on a 5-mass one).  What a user gets is the verification's figure,
+:func:`ctrlfric.simulation.verify_motion.verify_motion`'s propagation of the input
+within ``verify.linear_rtol`` (1e-6 of ``D``).
 """
 
 from dataclasses import dataclass
@@ -48,6 +56,11 @@ MIN_ROW_POINTS = 2
 CUT_POINTS = 64
 #: rounds of cuts at one t_f
 MAX_CUT_ROUNDS = 12
+#: the dual simplex's iterations per row and column before the interior point takes over:
+#: HiGHS's dual simplex stalled for a whole 60 s budget on one 88-interval schedule LP (a
+#: 4-mass chain in a random basis) that it solves in 1,100-1,200 iterations at the t_f
+#: around it, and that the interior point solves in 0.07 s
+SIMPLEX_ITERATIONS_PER_SIZE = 5
 
 
 def _row_points(dt, period):
@@ -59,11 +72,10 @@ def _row_points(dt, period):
     return int(min(max(np.ceil(POINTS_PER_PERIOD * dt / period), MIN_ROW_POINTS), MAX_POINTS))
 
 
-def _highs(method):
+def _highs(method, max_iterations=None, presolve=True):
     """HiGHS by ``method`` in the interface of ``solve_standard``."""
-    if method == "highs-ds":
-        return solve_standard
-    return lambda lp, tol, **kw: solve_standard(lp, tol, method=method, **kw)
+    return lambda lp, tol, **kw: solve_standard(lp, tol, method=method, presolve=presolve,
+                                                max_iterations=max_iterations, **kw)
 
 
 @dataclass
@@ -100,7 +112,9 @@ class ScheduleLP:
         plant = manoeuvre.plant
         self.plant = plant
         self.tol = float(tol)
-        self.D = manoeuvre.state_scale
+        self.D = manoeuvre.variable_scale
+        #: the final-state rows measure the error in the accuracy scale ``state_scale``
+        self.final_weight = manoeuvre.variable_scale / manoeuvre.state_scale
         self.span = manoeuvre.span
         self.floor = velocity_epsilon * manoeuvre.length / manoeuvre.time_scale
         self.margin = breakaway_margin * max(manoeuvre.static, 1e-300)
@@ -151,6 +165,7 @@ class ScheduleLP:
             # where no control acts on the body at once (an actuator with a lag), the force
             # on it is continuous: it breaks away as the force reaches f_s (no margin)
             direct = bool(np.any(ru != 0))
+        steps = []
         for k in range(N):
             mode = int(modes[k])
             flows = self.flows(tf, N, mode)
@@ -159,6 +174,7 @@ class ScheduleLP:
             Pz = Phi * D[None, :] / D[:, None]
             Gw = Gam[:, :nu] * s[None, :] / D[:, None]
             const = (Gam[:, nu] * friction / D) if plant.frictional else np.zeros(n)
+            steps.append((Pz, Gw, const))
             # z_{k+1} - Pz z_k - Gw w_k = const
             cols = [(z_at(k + 1), np.eye(n)), (w_at(k), -Gw)]
             rhs = const.copy()
@@ -214,12 +230,16 @@ class ScheduleLP:
             lb[z_at(k + 1):z_at(k + 1) + n] = -np.inf
             up[z_at(k + 1):z_at(k + 1) + n] = np.inf
         # the final state within sigma of its target, sigma minimised (the reach measure:
-        # 0 where t_f is feasible, and HiGHS always has a feasible LP to answer on)
-        zf = m.final_state / D
+        # 0 where t_f is feasible, and HiGHS always has a feasible LP to answer on), written
+        # on the inputs themselves (z_N = M z_0 + sum_k G_k w_k + c): through the state
+        # variables it would add up the N state equations' residuals
         sigma = nvar
+        gains, offset = _final_map(steps, z0)
+        weight = self.final_weight[:, None]
+        target = self.final_weight * (m.final_state / D - offset)
         for sign in (1.0, -1.0):
-            ub.add([(z_at(N), sign * np.eye(n)), (sigma, -np.ones((n, 1)))],
-                   np.full(n, -np.inf), sign * zf)
+            ub.add([(w_at(k), sign * weight * G) for k, G in enumerate(gains)]
+                   + [(sigma, -np.ones((n, 1)))], np.full(n, -np.inf), sign * target)
         A_eq, lo_eq, _ = eq.matrix(nvar + 1)
         A_ub, _, hi_ub = ub.matrix(nvar + 1)
         c = np.zeros(nvar + 1)
@@ -368,8 +388,14 @@ class ScheduleLP:
         lp = self.build(tf, N, schedule)
         self.solves += 1
         out = None
-        for method in ("highs-ds", "highs-ipm"):
-            out = run_standard(_highs(method), lp, self.tol, time_limit=time_limit)
+        size = lp.A_eq.shape[0] + lp.A_ub.shape[0] + lp.c.size
+        # the simplex (capped), the interior point where it stalls, and the simplex without
+        # presolve where both fail (HiGHS's "Solve error" on both at one t_f of a 4-mass
+        # chain in a random basis, whose LP solves without presolve)
+        attempts = (_highs("highs-ds", max(int(SIMPLEX_ITERATIONS_PER_SIZE * size), 1)),
+                    _highs("highs-ipm"), _highs("highs-ds", presolve=False))
+        for attempt in attempts:
+            out = run_standard(attempt, lp, self.tol, time_limit=time_limit)
             if out.status in ("optimal", "infeasible"):
                 break
         if out.status == "infeasible":
@@ -399,6 +425,21 @@ class ScheduleLP:
         friction = [None if (plant.frictional and md == STUCK)
                     else (-md * m.coulomb if plant.frictional else 0.0) for md in modes]
         return ScheduleSolution(float(tf), inputs, states, friction)
+
+
+def _final_map(steps, z0):
+    """``([G_k], c)`` with ``z_N = sum_k G_k w_k + c`` for the scaled state equations
+    ``z_{k+1} = Pz_k z_k + Gw_k w_k + const_k`` in ``steps`` from ``z_0``."""
+    n = z0.size
+    M = np.eye(n)
+    gains = [None] * len(steps)
+    offset = np.zeros(n)
+    for k in range(len(steps) - 1, -1, -1):
+        Pz, Gw, const = steps[k]
+        gains[k] = M @ Gw
+        offset += M @ const
+        M = M @ Pz
+    return gains, offset + M @ z0
 
 
 class _Rows:

@@ -132,7 +132,7 @@ class GeneralPlant:
 
 #: a mode is lost where the PBH matrix's smallest singular value is below this share of
 #: its largest (see :func:`controllable`)
-PBH_RTOL = 1e-12
+PBH_RTOL = 1e-14
 
 
 def controllable(A, B, rtol=PBH_RTOL):
@@ -144,10 +144,11 @@ def controllable(A, B, rtol=PBH_RTOL):
     velocities, a stiff spring against a light input) do not read as a lost rank:
     random two- to four-mass chains in random bases, stiffness up to 1e6 N/m, were
     refused by the plain test at ``rtol`` 1e-9 where their smallest singular value is
-    5e-9 to 3e-6 of the largest this way.  ``PBH_RTOL`` (1e-12) sits between the two
-    kinds of mode seen in random bases: a mode no input reaches reads 1e-17 to 5e-17, a
-    weakly moved one 2.5e-9 (a chain on 1e6 N/m springs) and 5e-10 (the 300 rad/s mode of
-    a 19 kg mass pushed through a 9.3 N s/m damper).
+    5e-9 to 3e-6 of the largest this way.  ``PBH_RTOL`` (1e-14) sits between the two
+    kinds of mode seen in random bases: a mode no input reaches reads 2e-17 to 5e-17, a
+    weakly moved one 2.5e-9 (a chain on 1e6 N/m springs), 5e-10 (the 300 rad/s mode of
+    a 19 kg mass pushed through a 9.3 N s/m damper) and 6e-13 (the 1441 rad/s mode of
+    a 5-mass chain on a 6e5 N/m spring, 3e-6 in the chain's own basis).
 
     Examples
     --------
@@ -223,7 +224,10 @@ def _position_row(A, Ball, velocity_row, name):
     rhs = np.r_[velocity_row, np.zeros(Ball.shape[1])]
     row = np.linalg.lstsq(M, rhs, rcond=None)[0]
     err = np.linalg.norm(M @ row - rhs)
-    if err > ROW_RTOL * max(np.linalg.norm(velocity_row), 1e-300) or not np.any(row):
+    # relative to the terms' size: in a random basis of a stiff chain, |A| |c_q| is 1e7
+    # times |c_v|, and the residual of an exact position 1e-9 of |c_v| (eps |A| |c_q|)
+    size = max(np.linalg.norm(M, 2) * np.linalg.norm(row), np.linalg.norm(velocity_row))
+    if err > ROW_RTOL * max(size, 1e-300) or not np.any(row):
         raise ModelError(f"the frictional body's velocity {name!r} is not the derivative of a "
                          "position of the model (no combination q of the states has dq/dt = "
                          "v with no input entering it); friction needs the body's position to "
@@ -346,7 +350,10 @@ def general_plant(sys, friction=None):
     if lost:
         raise ModelError(f"the plant is not controllable from its controls "
                          f"{[inputs[j] for j in controls]}: the modes at {lost} cannot be "
-                         "moved; remove them (control.minreal) or add an input")
+                         f"moved (PBH test below {PBH_RTOL:g} of its size); remove them "
+                         "(control.minreal) or add an input.  A mode the input moves only "
+                         "weakly reads as low in a state basis that mixes very different "
+                         "sizes: give the plant in its physical basis if it has one")
     return GeneralPlant(sys=sys, A=A, B=B, control_labels=[inputs[j] for j in controls],
                         control_columns=controls, friction_column=bf, velocity_row=cv,
                         position_row=cq, velocity_name=name)

@@ -176,11 +176,12 @@ def _time_scale(plant, change, span):
     return max(half_period, reach) if reach > 0 else (half_period or 1.0)
 
 
-def _state_scale(plant, span, T, x0, xf, length):
-    """The basis-free state scale of the module notes: per state the smaller of its
-    reach ``sqrt(u^T (W_T)_ii T)`` and ``L / O_i``, with ``O_i`` the largest move (over
-    ``[0, T]``) of an output that the manoeuvre changes in the free response from a unit
-    value of that state, raised to the end states' size over ``END_STATE_SCALES``."""
+def _state_scales(plant, span, T, x0, xf, length):
+    """``(D, D_lp)``: the basis-free state scale of the module notes (per state the smaller
+    of its reach ``sqrt(u^T (W_T)_ii T)`` and ``L / O_i``, with ``O_i`` the largest move
+    over ``[0, T]`` of an output that the manoeuvre changes in the free response from a
+    unit value of that state, raised to the end states' size over ``END_STATE_SCALES``),
+    and the LP's variable scale (the reach raised to the end states' size)."""
     Bs = plant.B * span[None, :]
     C = _moved_outputs(plant, xf - x0)
     # trapezoidal rule on GRAMIAN_POINTS or more intervals (SCALE_POINTS_PER_PERIOD a
@@ -209,6 +210,12 @@ def _state_scale(plant, span, T, x0, xf, length):
     # absolute tolerance no digits: no end state is more than END_STATE_SCALES scales
     size = np.maximum(np.abs(x0), np.abs(xf)) / END_STATE_SCALES
     scale = np.maximum(np.minimum(reach, observed), size)
+    variable = np.maximum(reach, size * END_STATE_SCALES)
+    return _floored(scale), np.maximum(_floored(variable), _floored(scale))
+
+
+def _floored(scale):
+    """``scale`` with its entries below 1e-12 of the largest (or infinite) raised to it."""
     top = scale[np.isfinite(scale)].max()
     return np.where(np.isfinite(scale) & (scale > 1e-12 * top), scale, top)
 
@@ -248,7 +255,11 @@ class GeneralManoeuvre(FrictionForces):
     time_scale : float
         ``T`` (see ``_time_scale``).
     state_scale : ndarray
-        ``D`` of the module notes.
+        ``D`` of the module notes: what the final state's accuracy is measured in.
+    variable_scale : ndarray
+        The scale of the LPs' state variables: the reach, raised to the end states'
+        size and to ``D`` (uniform in the dynamics, where ``D`` alone made the state
+        equations' coefficients span 1 to 2e3 and HiGHS fail on a 5-mass chain).
 
     Raises
     ------
@@ -283,6 +294,7 @@ class GeneralManoeuvre(FrictionForces):
     direction: float = field(init=False)
     time_scale: float = field(init=False)
     state_scale: np.ndarray = field(init=False, repr=False)
+    variable_scale: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self):
         put = object.__setattr__
@@ -322,7 +334,9 @@ class GeneralManoeuvre(FrictionForces):
         put(self, "direction", direction)
         T = _time_scale(plant, change if C.shape[0] else xf - x0, self.span)
         put(self, "time_scale", T)
-        put(self, "state_scale", _state_scale(plant, self.span, T, x0, xf, length))
+        accuracy, variables = _state_scales(plant, self.span, T, x0, xf, length)
+        put(self, "state_scale", accuracy)
+        put(self, "variable_scale", variables)
 
     def _bounds(self, plant):
         put = object.__setattr__
@@ -344,7 +358,12 @@ class GeneralManoeuvre(FrictionForces):
             raise CtrlfricError(f"{name} is not an equilibrium of the plant: no constant input "
                                 f"holds it (|A x + B u| / (|A| |x|) = {residual:.2e}); a rest-"
                                 "to-rest move starts and ends at rest")
-        tol = 1e-9 * self.span
+        # the hold is known to rounding: eps |A| |x| / |B| (a rigid translation held by
+        # u = 0 reads 2e-9 N in a random basis of a stiff chain, |A| = 1e7)
+        plant = self.plant
+        rounding = 1e-13 * np.linalg.norm(plant.A, 2) * np.linalg.norm(state) / max(
+            np.linalg.norm(plant.B, 2), 1e-300)
+        tol = 1e-9 * self.span + rounding
         if np.any(u > self.umax + tol) or np.any(u < self.umin - tol):
             raise CtrlfricError(f"holding {name} needs the controls {np.round(u, 6).tolist()}, "
                                 "outside the bounds")

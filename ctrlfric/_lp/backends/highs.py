@@ -21,10 +21,13 @@ NAME = "highs"
 HIGHS_MIN_TOL = 1e-10
 
 
-def solve_standard(lp, tol, polish=True, cache=None, time_limit=None, method="highs-ds"):
+def solve_standard(lp, tol, polish=True, cache=None, time_limit=None, method="highs-ds",
+                   max_iterations=None, presolve=True):
     """HiGHS's dual simplex on a ``ctrlfric._lp.backends.standard_form.LinearProgram``
     (``polish`` and ``cache`` are not used: a vertex is exact to rounding; ``method`` is
-    :func:`scipy.optimize.linprog`'s, ``'highs-ipm'`` for the interior point)."""
+    :func:`scipy.optimize.linprog`'s, ``'highs-ipm'`` for the interior point;
+    ``max_iterations`` caps its iterations, an outcome 'failed' where it is reached;
+    ``presolve=False`` skips HiGHS's presolve)."""
     tol = max(tol, HIGHS_MIN_TOL)  # a vertex solution is exact to rounding anyway
     res = linprog(lp.c, A_ub=lp.A_ub if lp.A_ub.shape[0] else None,
                   b_ub=lp.b_ub if lp.A_ub.shape[0] else None,
@@ -32,7 +35,9 @@ def solve_standard(lp, tol, polish=True, cache=None, time_limit=None, method="hi
                   method=method,
                   options={"primal_feasibility_tolerance": tol,
                            "dual_feasibility_tolerance": tol,
-                           **({} if time_limit is None else {"time_limit": time_limit})})
+                           **({} if time_limit is None else {"time_limit": time_limit}),
+                           **({} if max_iterations is None else {"maxiter": max_iterations}),
+                           **({} if presolve else {"presolve": False})})
     if res.status == 0:
         m_ub = res.ineqlin.marginals if lp.A_ub.shape[0] else np.zeros(0)
         return LPOutcome("optimal", res.x, float(res.fun), res.message, int(res.nit),
