@@ -30,25 +30,25 @@ SLOW_MODE_RTOL = 1e-6
 NONNORMAL_RATIO = 100.0
 #: a modal basis of a larger condition number is not used
 MAX_BASIS_CONDITION = 1e10
-#: modal bases kept, by the matrix's bytes
+#: modal bases (with their inverse and the matrix in them) kept, by the matrix's bytes
 _CACHE_SIZE = 64
 _bases = {}
 
 
-def _modal_basis(A):
+def _modal_transform(A):
+    """``(S, S^-1, S^-1 A S)`` of the modal basis, or None (see :func:`modal_basis`)."""
     n = A.shape[0]
     norm = np.linalg.norm(A, 2)
     if n == 0 or norm == 0:
         return None
     _, (scale, _) = matrix_balance(A, permute=False, separate=True)
     balanced = np.linalg.norm(A * scale[None, :] / scale[:, None], 2)
-    w = np.linalg.eigvals(A)
+    w, V = np.linalg.eig(A)
     radius = float(np.abs(w).max())
     if balanced <= NONNORMAL_RATIO * max(radius, 1e-300):
         return None
     slow = SLOW_MODE_RTOL * norm
     _, Z, k = schur(A, output="real", sort=lambda re, im: np.hypot(re, im) <= slow)
-    w, V = np.linalg.eig(A)
     cols = [Z[:, :k]]
     for i in np.flatnonzero(np.abs(w) > slow):
         if w[i].imag > 0:
@@ -60,7 +60,7 @@ def _modal_basis(A):
         return None
     if not np.linalg.cond(S) <= MAX_BASIS_CONDITION:
         return None
-    return S
+    return S, np.linalg.inv(S), np.linalg.solve(S, A @ S)
 
 
 def _mode_plane(v):
@@ -84,12 +84,18 @@ def modal_basis(A):
     >>> modal_basis(np.array([[0.0, 1.0], [-4.0, 0.0]])) is None  # balanced: expm is fine
     True
     """
+    transform = _transform(A)
+    return None if transform is None else transform[0]
+
+
+def _transform(A):
+    """:func:`_modal_transform` of ``A``, cached by its bytes."""
     A = np.asarray(A, float)
     key = (A.shape, A.tobytes())
     if key not in _bases:
         if len(_bases) >= _CACHE_SIZE:
             _bases.clear()
-        _bases[key] = _modal_basis(A)
+        _bases[key] = _modal_transform(A)
     return _bases[key]
 
 
@@ -114,13 +120,12 @@ def zoh_flows(A, B, taus):
     n = A.shape[0]
     B = np.asarray(B, float).reshape(n, -1)
     m = B.shape[1]
-    S = modal_basis(A)
-    if S is not None:
-        A_modal = np.linalg.solve(S, A @ S)
+    transform = _transform(A)
+    if transform is not None:
+        S, S_inv, A_modal = transform
         B_modal = np.linalg.solve(S, B)
-        S_inv = np.linalg.inv(S)
     else:
-        A_modal, B_modal = A, B
+        S, A_modal, B_modal = None, A, B
     aug = np.zeros((n + m, n + m))
     aug[:n, :n] = A_modal
     aug[:n, n:] = B_modal

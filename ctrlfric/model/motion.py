@@ -208,9 +208,9 @@ def _state_scales(plant, span, T, x0, xf, length):
         observed = np.where(seen > 0, length / seen, np.inf)
     # an end state far from the origin (a move of 1 mm at 100 m) would leave the LP's
     # absolute tolerance no digits: no end state is more than END_STATE_SCALES scales
-    size = np.maximum(np.abs(x0), np.abs(xf)) / END_STATE_SCALES
-    scale = np.maximum(np.minimum(reach, observed), size)
-    variable = np.maximum(reach, size * END_STATE_SCALES)
+    ends = np.maximum(np.abs(x0), np.abs(xf))
+    scale = np.maximum(np.minimum(reach, observed), ends / END_STATE_SCALES)
+    variable = np.maximum(reach, ends)
     return _floored(scale), np.maximum(_floored(variable), _floored(scale))
 
 
