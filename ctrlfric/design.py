@@ -107,16 +107,17 @@ def _check_size(lp, N):
 TF_MAX_FACTOR = 100.0
 
 
-def _engine(lp, manoeuvre, settings, started):
+def _engine(lp, manoeuvre, settings, started, guess=None):
     """The design's solve policy (one budget of LPs and seconds from ``started``) and its
-    ``ctrlfric._lp.rounds.CutSearch``."""
+    ``ctrlfric._lp.rounds.CutSearch`` (from ``guess``, a final time near the minimum,
+    where one is known)."""
     budget = Budget(settings.max_lp_solves, get("design.max_seconds"), start=started)
     policy = SolvePolicy(lp, budget)
     search = CutSearch(policy, num_samples=settings.num_samples,
                        time_scale=manoeuvre.time_scale, rtol=settings.tf_rtol,
                        stuck_tolerance=_stuck_tolerance(manoeuvre),
                        tf_max=TF_MAX_FACTOR * manoeuvre.time_scale,
-                       coarse_samples=_coarse_samples(lp))
+                       coarse_samples=_coarse_samples(lp), guess=guess)
     return policy, search
 
 
@@ -363,12 +364,12 @@ def design_rest_to_rest(sys, final_state=None, initial_state=0, *, umax, umin=No
     settings = _Settings.read(num_samples, tf_rtol, velocity_epsilon, breakaway_margin,
                               solver, max_lp_solves)
 
-    def design_at(N):
+    def design_at(N, guess=None):
         at = replace(settings, num_samples=N)
         augmentation, lp, user, callables = _problem(manoeuvre, at, desensitize, robust,
                                                      sensitivity_order, eliminate_rigid_body,
                                                      constraints)
-        policy, cut_search = _engine(lp, manoeuvre, at, started)
+        policy, cut_search = _engine(lp, manoeuvre, at, started, guess)
         search = _search(cut_search, manoeuvre, callables)
         return _result(manoeuvre, augmentation, policy, search, at, started,
                        cut_search.rounds, user + callables, "time")
@@ -484,12 +485,14 @@ def _resampled(design_at, manoeuvre, N, doublings):
     A finer grid resolves them, and it has inputs a coarser one lacks: a
     search that finds no input on ``N`` samples (no ``t_f`` up to 100 ``T``,
     a velocity it cannot keep positive, its LP budget spent) may find one on
-    ``2 N``.  The first verified design is returned; where none is, the last
-    one (``success`` False); where every grid refuses, the refusal of the
-    requested one, naming the others.  ``resampled_from`` of the result lists
-    the sample counts tried before its own; the warnings are those of the
-    design returned.  The time limit of the whole call ends the doublings, and
-    so does an LP too large for memory.
+    ``2 N``.  A grid after one that gave a design starts its search at that
+    design's ``t_f`` (``design_at(N, guess)``: no coarse grids; the minimum on
+    ``2 N`` is at most that on ``N`` and near it).  The first verified design is
+    returned; where none is, the last one (``success`` False); where every grid
+    refuses, the refusal of the requested one, naming the others.
+    ``resampled_from`` of the result lists the sample counts tried before its
+    own; the warnings are those of the design returned.  The time limit of the
+    whole call ends the doublings, and so does an LP too large for memory.
     """
     tried, result, first = [], None, None
     for doubling in range(doublings + 1):
@@ -497,7 +500,7 @@ def _resampled(design_at, manoeuvre, N, doublings):
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             try:
-                attempt = design_at(N)
+                attempt = design_at(N, None if result is None else result.tf)
             except (InfeasibleError, SolverError, VerificationError) as err:
                 refusal = err
             except CtrlfricError as err:  # the LP would not fit in memory: no finer grid

@@ -213,8 +213,9 @@ def test_numerical_failure_hands_the_grid_over_for_good(monkeypatch, failure):
     # forced here
     if failure == "iteration limit":
         monkeypatch.setattr(simplex, "ITERATION_LIMIT", 0.01)  # a few pivots
-    else:
+    else:  # and HiGHS's own vertex misses the target (CLIP_ABOVE < 0: it always does)
         monkeypatch.setattr(simplex, "_refine", lambda *args: None)
+        monkeypatch.setattr(simplex, "CLIP_ABOVE", -1.0)
     loads = []
     load = simplex._load
     monkeypatch.setattr(simplex, "_load", lambda *a: loads.append(1) or load(*a))
@@ -228,6 +229,41 @@ def test_numerical_failure_hands_the_grid_over_for_good(monkeypatch, failure):
     assert again.backend == "clarabel" and len(loads) == 2  # HiGHS not tried again
     ref = _paper_lp(0.01, True, "clarabel").solve(0.2291, 400, exact=True)
     np.testing.assert_allclose(sol.inputs, ref.inputs, atol=1e-6 * 500)
+
+
+def test_an_unrefined_vertex_that_meets_the_target_stands(monkeypatch):
+    # a 50-mass frictional chain's bases failed the refinement at most t_f of its search
+    # while HiGHS's own vertices met the target to 3e-11 (its banded LPs took 25-40 s
+    # each): the vertex stands where its inputs, propagated, meet the final state to
+    # CLIP_ABOVE, and no failure is counted.  The refinement's failure is forced here; the
+    # reference is the same vertex refined
+    lp = _paper_lp(0.01, True, "auto")
+    ref = _paper_lp(0.01, True, "auto").solve(0.2291, 400, exact=True)
+    monkeypatch.setattr(simplex, "_refine", lambda *args: None)
+    sol = lp.solve(0.2291, 400, exact=True)
+    state = simplex.state_of(lp)
+    assert sol.backend == "highs-condensed" and state.failures.get(400, 0) == 0
+    tf, N = 0.2291, 400
+    miss = _final_state(lp, sol.inputs, tf, N) - lp.xf  # the test's own propagation
+    assert np.max(np.abs(miss) / lp.state_scale) <= simplex.CLIP_ABOVE
+    assert sol.inputs.min() >= 0.0 and sol.inputs.max() <= 500.0  # positive, |u| <= umax
+    np.testing.assert_allclose(sol.inputs, ref.inputs, atol=1e-7 * 500)
+
+
+def test_a_reach_lp_far_from_the_root_keeps_highs_vertex(monkeypatch):
+    # far from the root the search steps on phi alone: HiGHS's vertex answers, without a
+    # failure; near phi = 1 (and for an exact LP that misses) the grid's failure counts
+    monkeypatch.setattr(simplex, "_refine", lambda *args: None)
+    monkeypatch.setattr(simplex, "CLIP_ABOVE", -1.0)
+    lp = _paper_lp(0.01, True, "auto")
+    far = lp.solve(0.5, 400, derivative=True)  # twice the minimum time: phi >> 1
+    state = simplex.state_of(lp)
+    assert far.backend == "highs-condensed" and far.phi > 1 + simplex.ESTIMATE_BEYOND
+    assert state.failures.get(400, 0) == 0
+    ref = _paper_lp(0.01, True, "clarabel").solve(0.5, 400, derivative=True)
+    assert abs(far.phi - ref.phi) <= 1e-6 * abs(ref.phi)
+    near = lp.solve(0.2291, 400, exact=True)
+    assert near.backend == "clarabel" and state.failures[400] == 1
 
 
 def test_infeasible_reach_is_reported_by_both_forms():

@@ -1,16 +1,20 @@
 """The engine's structure: a frozen problem, one budget, one policy, typed outcomes."""
 
+from dataclasses import replace
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 
 import ctrlfric as cf
 import ctrlfric._lp.backends.clarabel as clarabel
+import ctrlfric._lp.sampled as sampled
 from ctrlfric._lp.budget import Budget, OutOfSolves, OutOfTime
 from ctrlfric._lp.outcome import FAILED, INFEASIBLE, SolveOutcome
 from ctrlfric._lp.policy import SolvePolicy
 from ctrlfric._lp.rows import sample_rows
 from ctrlfric._lp.sampled import RestToRestLP
-from ctrlfric._lp.search import minimum_time
+from ctrlfric._lp.search import _Bracket, _newton_estimate, _Point, minimum_time
 
 
 def _oscillator_lp(solver="clarabel", **kw):
@@ -98,3 +102,67 @@ def test_both_forms_take_the_sample_rows_from_one_catalogue():
         for row in rows:
             values = row.coef @ z[:, 1:-1]
             assert values.min() >= row.lower - 1e-7 and values.max() <= row.upper + 1e-7
+
+
+def _issue_chain(n, friction):
+    """A chain of issue 25's kind (seed 1) and its 1 cm rigid translation."""
+    rng = np.random.default_rng(1)
+    sys = cf.mass_spring_chain(rng.uniform(0.5, 2.0, n), rng.uniform(2e3, 2e4, n - 1))
+    return sys, cf.rigid_translation(sys, 0.01), cf.Friction(8, 6) if friction else None
+
+
+def test_a_slack_penalty_too_weak_for_the_plant_is_raised(monkeypatch):
+    # phi = alpha - rho sigma says nothing of the minimum time where a unit of slack buys
+    # more than rho in alpha (a 50-mass chain at rho = 1e3 reached 14.5 times its target
+    # with sigma = 0.014, missing its intersample cuts).  Started at rho = 1 here, the
+    # design raises it and finds the minimum time of the default, in about as many LPs;
+    # without the raise the reach values mislead the search into the exact-LP fallback
+    sys, xf, friction = _issue_chain(5, True)
+    kw = dict(umax=50.0, friction=friction, num_samples=100)
+    ref = cf.design_rest_to_rest(sys, xf, **kw)
+    raised = []
+    stiffen = RestToRestLP.stiffen_penalty
+
+    def recording(lp, sol):
+        if not stiffen(lp, sol):
+            return False
+        raised.append(sol)
+        return True
+
+    monkeypatch.setattr(RestToRestLP, "stiffen_penalty", recording)
+    monkeypatch.setattr(RestToRestLP, "elastic_penalty", 1.0)
+    res = cf.design_rest_to_rest(sys, xf, **kw)
+    assert raised and all(s.alpha > 1 and s.sigma >= sampled.SLACK_SHARE for s in raised)
+    assert res.success and res.tf_certified
+    assert abs(res.tf - ref.tf) <= 1e-7 * ref.tf
+    assert res.lp_solves <= ref.lp_solves + 3
+    monkeypatch.setattr(RestToRestLP, "stiffen_penalty", lambda lp, sol: False)
+    weak = cf.design_rest_to_rest(sys, xf, **kw)
+    assert weak.lp_solves > 2 * ref.lp_solves
+
+
+def test_the_penalty_rises_by_its_growth_up_to_its_cap():
+    lp = _oscillator_lp()
+    sol = lp.solve(6.0, 100, derivative=True)  # past the minimum time: no slack
+    assert sol.alpha > 1 and sol.sigma <= sampled.EXACT_TOLERANCE
+    assert not lp.stiffen_penalty(sol) and lp.elastic_penalty == sampled.ELASTIC_PENALTY
+    bought = replace(sol, alpha=5.0, sigma=1e-2)  # reach bought with slack
+    short = replace(sol, alpha=0.5, sigma=1e-2)   # short of the target: the penalty holds
+    cheap = replace(sol, alpha=1.4, sigma=5e-6)   # rho sigma = 5e-3: a little slack
+    assert not lp.stiffen_penalty(short) and not lp.stiffen_penalty(cheap)
+    seen = []
+    while lp.stiffen_penalty(bought):
+        seen.append(lp.elastic_penalty)
+    assert seen == [1e4, 1e5, 1e6] and sampled.MAX_ELASTIC_PENALTY == 1e6
+    assert _oscillator_lp().elastic_penalty == sampled.ELASTIC_PENALTY  # per LP
+
+
+def test_a_negative_reach_value_steps_by_newton_on_phi():
+    # after cut rows entered at the minimum of a 50-mass chain phi fell to -0.66 there, and
+    # the search doubled t_f (ten LPs to come back); with phi's slope it steps by Newton
+    def point(tf, phi, dphi):
+        return _Point.of(tf, SimpleNamespace(phi=phi, dphi_dtf=dphi))
+    p = point(1.7, -0.66, 40.0)
+    assert _newton_estimate(p, _Bracket(), None) == pytest.approx(1.7 + 1.66 / 40.0)
+    assert _newton_estimate(point(1.7, -0.66, None), _Bracket(), None) == 3.4  # no slope
+    assert _newton_estimate(point(1.7, -0.66, 0.1), _Bracket(), None) == 3.4  # capped at 2x

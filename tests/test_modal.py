@@ -145,6 +145,12 @@ def test_a_frictional_design_that_misses_its_verification_is_designed_again_fine
         res = cf.design_rest_to_rest(sys, xf, **kw)
     assert res.success and res.num_samples == 800 and res.resampled_from == (400,)
     assert "N = 400 missed" in res.message
+    # the search on 800 samples started at the 400-sample design's t_f (no coarse grids)
+    # and found the minimum of a design made on 800 samples directly
+    assert res.search.history[0][:2] == (800, coarse.tf)
+    with cf.config.use(**{"design.resample": 0}, **strict):
+        direct = cf.design_rest_to_rest(sys, xf, **dict(kw, num_samples=800))
+    assert abs(res.tf - direct.tf) <= 2e-7 * direct.tf
     # the returned input, propagated here with the Coulomb bias (the body slides), ends
     # on the target
     A, B = np.asarray(sys.A, float), np.asarray(sys.B, float)[:, 0]
@@ -204,3 +210,35 @@ def test_a_share_that_frees_the_conditions_that_matter_is_caught_by_the_verifica
         res = cf.design_rest_to_rest(sys, xf, umax=50.0, num_samples=200)
     assert not res.success
     assert any("linear final-state error" in f for f in res.verification.failures)
+
+
+@pytest.mark.parametrize("solver", ["highs", "clarabel"])
+def test_the_banded_lp_holds_no_rows_for_the_modes_left_free(monkeypatch, solver):
+    # a free final condition has an infinite tolerance box; the banded LP wrote it as the
+    # right-hand side of |e| <= sigma + box, which HiGHS refuses ("b_ub must not contain
+    # inf") and which cost Clarabel its convergence (NumericalError at every t_f of a
+    # 50-mass frictional chain).  A larger share frees two modes of a 20-mass chain here
+    monkeypatch.setattr(sampled, "NEGLIGIBLE_SHARE", 1e-4)
+    sys, _ = _issue_chain(20, 1)
+    xf = cf.rigid_translation(sys, 0.01)
+    lp = RestToRestLP.for_manoeuvre(cf.Manoeuvre(sys, xf, umax=50.0), velocity_epsilon=1e-6,
+                                    breakaway_margin=1e-6, solver=solver)
+    tf, N = 0.55, 100  # above the minimum time (0.479 s at N = 400)
+    free = lp.negligible_final_rows(tf, N)
+    assert free.any()
+    program = lp.build(tf, N, exact=True)
+    assert np.isfinite(program.b_ub).all()
+    assert program.A_ub.shape[0] == 2 * int((~free).sum())  # no cuts: the held conditions
+    sol = lp.solve(tf, N, exact=True)
+    assert sol.backend == solver
+    # the test's own propagation: the free modes move the final state by at most their
+    # share; the rest is the banded form's accuracy (the verification judges each design's
+    # own at 1e-6)
+    A, B = _scaled(sys, 0.01, 50.0, lp.time_scale)
+    Ad, Bd = _zoh(A, B, tf / N)
+    z = np.zeros(40)
+    for w in sol.inputs / 50.0:
+        z = Ad @ z + Bd * w
+    assert np.max(np.abs(z - xf / lp.state_scale)) <= sampled.NEGLIGIBLE_SHARE + 1e-5
+    reach = lp.solve(tf, N, derivative=True)  # its derivative moves the rows it built
+    assert reach.phi > 1 and reach.dphi_dtf > 0

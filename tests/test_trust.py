@@ -126,7 +126,9 @@ def test_cli_reports_infeasible_and_solver_failures_apart(capsys):
 def test_an_almost_feasible_interior_point_answer_is_solved_again_as_a_vertex():
     # a 5-mass desensitized chain of the large property profile: Clarabel's exact LP says
     # "AlmostSolved", but its input, propagated, missed the target by 1.5e-5 (the
-    # verification failed); HiGHS finds t_f slightly out of reach and solves just above it
+    # verification failed); HiGHS finds t_f slightly out of reach and solves just above it.
+    # Solved by Clarabel throughout here: the condensed LP of solver='auto' now keeps this
+    # grid (its vertex far from the root stands) and meets the target itself
     case = Case(masses=[15.848931924611133, 1.0000000690775552, 1.6032743848477322, 1.0,
                         0.17876672593655338],
                 springs=[36575.42406474512, 37675.62359197049, 100.0, 8764.995660787114],
@@ -134,12 +136,16 @@ def test_an_almost_feasible_interior_point_answer_is_solved_again_as_a_vertex():
                 umax=2.547317545720395, static=1.69821169714693, coulomb=1.4737502146180614,
                 positive=False, desensitize="k", num_samples=395)
     sys_ = case.sys()
+    kw = dict(umax=case.umax, friction=case.friction, num_samples=case.num_samples,
+              desensitize="k")
     res = cf.design_rest_to_rest(sys_, cf.rigid_translation(sys_, case.distance),
-                                 umax=case.umax, friction=case.friction,
-                                 num_samples=case.num_samples, desensitize="k")
+                                 solver="clarabel", **kw)
     assert res.success, res.message
     assert "HiGHS" in res.solver_status
     assert check_success(case, res) == []
+    auto = cf.design_rest_to_rest(sys_, cf.rigid_translation(sys_, case.distance), **kw)
+    assert auto.success and auto.solver == "highs-condensed"
+    assert check_success(case, auto) == [] and auto.verification.linear_error <= 1e-7
 
 
 def test_a_stick_slip_chain_whose_breakaway_rows_pile_up_is_solved():

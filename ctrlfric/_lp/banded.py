@@ -97,11 +97,15 @@ class BandedForm:
         hu[ft] = 0.0
         return F, hu, used
 
-    def build(self, tf, N, exact=False, final_rows=None):
+    def build(self, tf, N, exact=False, final_rows=None, free_rows=None):
         """Assemble the scaled LP at final time ``tf`` with ``N`` samples.
 
         ``final_rows`` forces the final conditions kept (by default those
-        that :func:`implied_rows` does not drop).
+        that :func:`implied_rows` does not drop), ``free_rows`` those of them
+        left free (by default the modes no input moves enough to matter,
+        ``rows.final_conditions``): a free condition keeps its error variable
+        but no ``|e| <= sigma + box`` rows (an infinite right-hand side, which
+        HiGHS refuses and which cost Clarabel its convergence on 50-mass chains).
         """
         V = self.lp.tracked
         nv = V.size
@@ -121,6 +125,7 @@ class BandedForm:
         if final.mix is not None:  # the conditions in the plant's modes (rows.final_conditions)
             F, h = sp.csr_matrix(sp.csr_matrix(final.mix) @ F), final.mix @ h
         box, delta = final.box, final.delta
+        free = np.isinf(box) if free_rows is None else np.asarray(free_rows, dtype=bool)
         lb = np.full(nvar, -np.inf)
         ub = np.full(nvar, np.inf)
         lb[nz:nz + N], ub[nz:nz + N] = input_bounds(self.lp, N)
@@ -142,16 +147,18 @@ class BandedForm:
                                (nz + fr, np.full(nf, nz + N), -delta),
                                (nz + fr, nvar + fr, -np.ones(nf))], nz + nf, ncol)
         b_eq = np.concatenate([b_dyn, final.z0 - h])
-        # |e| <= sigma + box: e - sigma <= box and -e - sigma <= box
-        parts = [(np.r_[fr, fr], np.r_[np.full(nf, nz + N + 1), nvar + fr],
-                  np.r_[-np.ones(nf), np.ones(nf)]),
-                 (nf + np.r_[fr, fr], np.r_[np.full(nf, nz + N + 1), nvar + fr],
-                  -np.ones(2 * nf))]
-        b_ub = [box, box]
+        # |e| <= sigma + box: e - sigma <= box and -e - sigma <= box (held conditions only)
+        held = np.flatnonzero(~free)
+        nh, hr = held.size, np.arange(held.size)
+        parts = [(np.r_[hr, hr], np.r_[np.full(nh, nz + N + 1), nvar + held],
+                  np.r_[-np.ones(nh), np.ones(nh)]),
+                 (nh + np.r_[hr, hr], np.r_[np.full(nh, nz + N + 1), nvar + held],
+                  -np.ones(2 * nh))]
+        b_ub = [box[held], box[held]]
         cut = self._cut_rows(tf, N, nvar)
         if cut is not None:
             Cc = cut[0].tocoo()
-            parts.append((2 * nf + Cc.row, Cc.col, Cc.data))
+            parts.append((2 * nh + Cc.row, Cc.col, Cc.data))
             b_ub.append(cut[1])
         b_ub = np.concatenate(b_ub)
         A_ub = _from_triplets(parts, b_ub.size, ncol)
@@ -165,7 +172,7 @@ class BandedForm:
             c[nz + N] = -1.0
             c[nz + N + 1] = self.lp.elastic_penalty
         return LinearProgram(c=c, A_eq=A_eq, b_eq=b_eq, A_ub=A_ub, b_ub=b_ub, lb=lb, ub=ub,
-                             final_rows=used)
+                             final_rows=used, free_rows=free)
 
     def _cut_rows(self, tf, N, nvar):
         """Elastic inequality rows ``A x <= b`` beyond the paper's (scaled), or None.
@@ -238,7 +245,8 @@ class BandedForm:
         """``step -> `` the change of the rows ``A x - b`` of ``program`` (equalities, then
         inequalities) when ``t_f`` moves by ``step`` with ``x`` fixed."""
         def change(step):
-            moved = self.build(tf + step, N, final_rows=program.final_rows)
+            moved = self.build(tf + step, N, final_rows=program.final_rows,
+                               free_rows=program.free_rows)
             return np.concatenate([
                 (moved.A_eq @ x - moved.b_eq) - (program.A_eq @ x - program.b_eq),
                 (moved.A_ub @ x - moved.b_ub) - (program.A_ub @ x - program.b_ub)])

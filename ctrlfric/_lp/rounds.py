@@ -69,6 +69,11 @@ class CutSearch:
         No ``t_f`` above this is tried.
     coarse_samples : int
         ``N`` of the coarse pre-search.
+    guess : float, optional
+        A final time near the minimum (the design on a coarser grid, when the
+        design is made again on a finer one): the search starts there on the
+        design's grid, without the coarse grids.  Default: from ``time_scale``,
+        through the coarse grids.
 
     Attributes
     ----------
@@ -78,9 +83,10 @@ class CutSearch:
     """
 
     def __init__(self, policy, *, num_samples, time_scale, rtol, stuck_tolerance, tf_max,
-                 coarse_samples):
+                 coarse_samples, guess=None):
         self.policy, self.lp, self.budget = policy, policy.lp, policy.budget
         self.N, self.T, self.rtol = num_samples, time_scale, rtol
+        self.guess = guess
         self.stuck_tolerance, self.tf_max = stuck_tolerance, tf_max
         self.coarse_samples = coarse_samples
         self.early_rounds = 0
@@ -127,6 +133,8 @@ class CutSearch:
         return search, rounds
 
     def _search_first(self):
+        if self.guess is not None:
+            return self._first.minimum(self.N, self.guess, coarse=False)
         return self._first.minimum(self.N, self.T)
 
     def _search_again(self, search):

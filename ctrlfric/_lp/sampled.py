@@ -40,7 +40,11 @@ relative accuracy for a 1 mm and a 1 m move.
 To search the minimum ``t_f`` the program is solved in *reach* form: maximise
 the fraction ``alpha`` of the manoeuvre that can be completed, with an elastic
 slack ``sigma`` on the final state so that every ``t_f`` gives an answer.  Its
-value ``phi(t_f) = alpha - rho * sigma`` rises through 1 at the minimum time.
+value ``phi(t_f) = alpha - rho * sigma`` rises through 1 at the minimum time,
+as long as ``rho`` exceeds what a unit of slack gains in ``alpha``: where a
+reach solution passes the target while it still uses slack, ``rho`` is raised
+(:meth:`RestToRestLP.stiffen_penalty`; a 50-mass chain's intersample cuts were
+bought back with slack at ``rho = 1e3``, so the search never saw them).
 The *exact* form is the paper's LP: the final state is reached.  It is
 solved with ``alpha = 1`` as the smallest slack ``sigma``, which is 0
 exactly when the target is reachable.  So close to the minimum time the
@@ -78,7 +82,17 @@ __all__ = ["RestToRestLP", "SampledSolution", "condensed_final_response", "impli
 #: the quantities of the problem an LP reads through (``lp.x0`` is ``lp.problem.x0``)
 _PROBLEM_NAMES = frozenset(f.name for f in fields(SampledProblem)) | {"frictional"}
 
+#: the reach LP's penalty ``rho`` on the slack at the start of a design
 ELASTIC_PENALTY = 1e3
+#: ``rho`` grows by this factor each time a reach solution shows it too weak, up to
+#: ``MAX_ELASTIC_PENALTY`` (beyond it the reach LP's cost spans more digits than its rows)
+PENALTY_GROWTH = 10.0
+MAX_ELASTIC_PENALTY = 1e6
+#: ... where a reach solution past the target pays at least this much of ``phi`` for its
+#: slack (``rho sigma``; 14 on a 50-mass chain whose reach came from the slack, 5e-3 on a
+#: desensitized 5-mass chain's coarse grid, where raising ``rho`` only cost Clarabel its
+#: convergence)
+SLACK_SHARE = 0.1
 #: the exact LP counts as solved when its slack sigma <= tol (scaled rows): above the
 #: interior-point method's accuracy floor on badly scaled chains (slacks of 1e-8 seen),
 #: and its solution is checked independently to 1e-6 (ctrlfric.simulation.verify)
@@ -123,6 +137,10 @@ class SampledSolution:
     #: 'clarabel' or 'highs' (the banded LP)
     backend: str = ""
     bounds_checked: bool = False
+    #: the reach LP's fraction ``alpha`` and slack ``sigma`` (scaled; exact form: 1 and
+    #: its slack)
+    alpha: float = np.nan
+    sigma: float = np.nan
 
 
 class RestToRestLP:
@@ -146,7 +164,8 @@ class RestToRestLP:
         state bounds, slew rate), documented there.
     """
 
-    #: the reach LP's penalty ``rho`` on the slack (both forms)
+    #: the reach LP's penalty ``rho`` on the slack (both forms; raised per LP by
+    #: :meth:`stiffen_penalty`)
     elastic_penalty = ELASTIC_PENALTY
 
     def __init__(self, plant, initial_state, final_state, umin, umax, **settings):
@@ -591,11 +610,46 @@ class RestToRestLP:
         states = z * self.state_scale[:, None]
         states[:, 0] = self.x0
         inputs = u * self.input_scale
-        phi = 1.0 if exact else float(alpha - ELASTIC_PENALTY * sigma)
+        phi = 1.0 if exact else float(alpha - self.elastic_penalty * sigma)
         solution = SampledSolution(tf=float(tf), num_samples=N, phi=phi, inputs=inputs,
                                    states=states, solver_status=status, iterations=iterations,
-                                   backend=backend)
+                                   backend=backend, alpha=float(alpha), sigma=float(sigma))
         return SolveOutcome(SOLVED, float(tf), solution=solution, backend=backend)
+
+    def stiffen_penalty(self, solution):
+        """Raise ``rho`` where the reach ``solution`` bought reach with slack.
+
+        ``phi = alpha - rho sigma`` crosses 1 at the minimum time only while a
+        unit of slack gains less than ``rho`` in ``alpha``.  A reach solution
+        past the target (``alpha > 1``) that pays ``rho sigma >= SLACK_SHARE``
+        for its slack shows that it gains more: it misses rows that the exact
+        LP must meet (intersample cuts at 2e-4 m/s below the floor on a 50-mass
+        chain, ``alpha = 14.5``, ``sigma = 0.014``), and its ``phi`` says
+        nothing of the minimum time.  ``rho`` then grows by ``PENALTY_GROWTH``,
+        up to ``MAX_ELASTIC_PENALTY``.
+
+        Returns
+        -------
+        bool
+            True where ``rho`` was raised: the reach LP is to be solved again,
+            and points found above the root with the weaker penalty are stale
+            (a larger ``rho`` only lowers ``phi``: those below stay below).
+
+        Examples
+        --------
+        >>> import ctrlfric as cf
+        >>> plant = cf.plant.frictional_plant(cf.mass_spring_chain([1.0], []))
+        >>> lp = RestToRestLP(plant, [0, 0], [1, 0], -1.0, 1.0, time_scale=2.0,
+        ...                   velocity_epsilon=1e-6, breakaway_margin=1e-6)
+        >>> sol = lp.solve(3.0, 40)                 # a unit mass past its minimum time
+        >>> lp.stiffen_penalty(sol), lp.elastic_penalty   # no slack used: rho stays
+        (False, 1000.0)
+        """
+        if not (solution.alpha > 1.0 and self.elastic_penalty * solution.sigma >= SLACK_SHARE) \
+                or self.elastic_penalty >= MAX_ELASTIC_PENALTY:
+            return False
+        self.elastic_penalty = min(self.elastic_penalty * PENALTY_GROWTH, MAX_ELASTIC_PENALTY)
+        return True
 
     def final_error(self, solution):
         """Largest scaled error of the fixed final states when the solution's inputs are

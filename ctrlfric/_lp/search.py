@@ -136,13 +136,22 @@ class _Bracket:
 
 
 def _newton_estimate(p, bracket, previous):
-    """Root estimate from ``p``: Newton, else a secant, else a t_f^2 growth step."""
+    """Root estimate from ``p``: Newton, else a secant, else a t_f^2 growth step.
+
+    Where ``phi <= 0`` (the elastic slack is large: no input comes near the target) and
+    its derivative is positive, Newton on ``phi`` itself (``g`` has no slope there); a
+    ``phi`` convex in ``t_f`` puts that step above the root, where the bracket closes
+    from.  Without a slope the time doubles (after cut rows entered at the minimum of a
+    50-mass chain, ``phi`` fell below 0 there and doubling cost ten LPs to come back).
+    """
     slope = p.slope
     if (slope is None or slope <= 0) and previous is not None and previous.tf != p.tf:
         slope = (p.g - previous.g) / (p.tf - previous.tf)
-    phi = p.solution.phi
+    phi, dphi = p.solution.phi, p.solution.dphi_dtf
     if slope is not None and slope > 0 and phi > 0:
         est = p.tf - p.g / slope
+    elif phi <= 0 and dphi is not None and dphi > 0:
+        est = p.tf + (1.0 - phi) / dphi
     else:  # phi ~ t_f^2 (a rigid body): step to where that model gives phi = 1
         est = p.tf / np.sqrt(phi) if phi > 0 else 2.0 * p.tf
     est = float(np.clip(est, 0.5 * p.tf, 2.0 * p.tf))
@@ -224,10 +233,11 @@ class Search:
         the rows ``on_solution`` adds solved in at once (``estimate``: a grid that only
         estimates the root, :meth:`SolvePolicy.reach`)."""
         out = self.policy.reach(tf, N, estimate=estimate)
-        # cut rows found on this solution (the velocity between samples, say) enter the LP
-        # at once: the search goes on with them instead of certifying a minimum first
-        while out.solved and self.on_solution is not None and \
-                self.on_solution(out.solution, N):
+        # a slack penalty too weak for the solution (RestToRestLP.stiffen_penalty) is
+        # raised, and cut rows found on it (the velocity between samples, say) enter the
+        # LP at once: the search goes on with them instead of certifying a minimum first
+        while out.solved and (self.policy.lp.stiffen_penalty(out.solution) or (
+                self.on_solution is not None and self.on_solution(out.solution, N))):
             self.generation += 1
             out = self.policy.reach(tf, N, estimate=estimate)
         if not out.solved:
@@ -316,6 +326,7 @@ class Search:
         bracket, previous, x = _Bracket(), None, start
         failures = 0
         for _ in range(60):
+            generation = self.generation
             p, out = self._reach(x, N, estimate=True)
             if p is None and out.status == FAILED and self._may_double(bracket, failures):
                 failures += 1
@@ -323,6 +334,8 @@ class Search:
                 continue
             if p is None:
                 return self._give_up(out)
+            if self.generation != generation:  # the penalty was raised: upper points stale
+                bracket.hi, previous = None, None
             bracket.add(p)
             est = _inside(_newton_estimate(p, bracket, previous), bracket, 0.0)
             if abs(est - x) <= step_tol * x or (bracket.closed and bracket.width() <= step_tol):

@@ -15,9 +15,10 @@ The backend *defers* (the policy solves the banded form instead,
 LP decides: HiGHS was seen to claim it wrongly on an ill-conditioned chain),
 and hands the grid to the banded form for good when HiGHS fails numerically
 or stops at its iteration limit, when its vertex, solved again from the rows,
-leaves the bounds, or when more than ``MAX_ROW_FRACTION`` of the sample rows
-are in play (on a fine grid with a state bound held at every sample of an
-arc, the bases are ill-conditioned at every ``t_f``).
+leaves the bounds (unless HiGHS's own vertex answers well enough:
+:func:`_unrefined_stands`), or when more than ``MAX_ROW_FRACTION``
+of the sample rows are in play (on a fine grid with a state bound held at every
+sample of an arc, the bases are ill-conditioned at every ``t_f``).
 
 The solution is a vertex, and the basic columns are solved once more from
 the rows themselves (:func:`_refine`), so the inputs, propagated through the
@@ -90,6 +91,9 @@ MAX_GRID_FAILURES = 2
 #: the vertex solved again banded where it exceeds ``policy.RESOLVE_ABOVE``); further out,
 #: the basis holds only within HiGHS's tolerance and the grid goes to the banded LP
 CLIP_ABOVE = 1e-7
+#: a reach LP whose value ``phi`` is farther than this from 1 keeps HiGHS's vertex where
+#: the refined one leaves the bounds (:func:`_unrefined_stands`)
+ESTIMATE_BEYOND = 0.1
 
 
 def _seed(state, N):
@@ -229,9 +233,13 @@ def solve_form(form, state, tf, N, exact=False, derivative=False, time_limit=Non
     # would otherwise let the knots drift from the propagated inputs (1e-7 seen).  A
     # basis whose vertex leaves the bounds was accepted by HiGHS only within its
     # tolerance (an ill-conditioned chain, 6e-4 seen): the banded LP answers instead
-    x = _refine(basis, A, const, lower, upper, x, lb, ub, tol)
-    if x is None:  # so will the bases at the next t_f be: banded for good at the second
-        return _hand_over(state, N)
+    refined = _refine(basis, A, const, lower, upper, x, lb, ub, tol)
+    if refined is None:
+        refined = np.clip(x, lb, ub)
+        if not _unrefined_stands(form, model, refined, N, exact):
+            # so will the bases at the next t_f be: banded for good at the second
+            return _hand_over(state, N)
+    x = refined
     z = model.states(x[:N])
     dphi = None
     if derivative and not exact:
@@ -239,6 +247,27 @@ def solve_form(form, state, tf, N, exact=False, derivative=False, time_limit=Non
         dphi = reach_derivative(y, lambda step: form.drift(tf, step, N, x, model, row_keys),
                                 tf)
     return "optimal", x[:N], x[ia], x[isg], z, iterations, dphi, checked
+
+
+def _unrefined_stands(form, model, x, N, exact):
+    """Whether HiGHS's own vertex ``x`` (clipped to the bounds) may answer where the
+    refined one leaves them.
+
+    A reach LP far from the root (``phi`` farther than ``ESTIMATE_BEYOND`` from 1):
+    the search steps on its value and slope alone, and takes cuts only near 1.  An
+    exact LP whose inputs, propagated, meet the fixed final states to ``CLIP_ABOVE``
+    (scaled): the design's own checks follow (the vertex re-solve of
+    ``ctrlfric._lp.policy``, the verification).  A 50-mass frictional chain's bases
+    failed the refinement at most ``t_f`` of its search while HiGHS's vertices met
+    the target to 3e-11; its banded LPs took 25-40 s each.
+    """
+    lp = form.lp
+    _, _, ia, isg, _ = form.layout(N)
+    if not exact:
+        return abs(x[ia] - lp.elastic_penalty * x[isg] - 1.0) > ESTIMATE_BEYOND
+    fixed = lp.fixed_final
+    final = model.states(x[:N])[fixed, -1]
+    return float(np.max(np.abs(final - (lp.xf / lp.state_scale)[fixed]))) <= CLIP_ABOVE
 
 
 def _run(h, deadline):

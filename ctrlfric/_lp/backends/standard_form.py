@@ -30,6 +30,8 @@ class LinearProgram:
     ub: np.ndarray
     #: positions of the final conditions kept by the builder (None: all)
     final_rows: np.ndarray | None = None
+    #: which of those conditions are left free, without tolerance rows (None: none)
+    free_rows: np.ndarray | None = None
 
 
 @dataclass
