@@ -57,10 +57,11 @@ def test_running_out_of_time_passes_through_the_coarse_grids():
         minimum_time(lp, 400, 2.0, budget=Budget(None, 0.0, start=0.0))
 
 
-def test_a_banded_interior_point_lp_stops_at_its_time_limit():
+def test_a_banded_interior_point_lp_stops_at_its_time_limit(monkeypatch):
     # Clarabel takes the call's time limit (a 50-mass chain's banded LP ran 16 s past a
     # 20 s budget): with no time left it stops at once and says it failed, and the same
-    # kept solver solves the LP again once it has time
+    # kept solver solves the LP again once it has time (started whatever its setup costs)
+    monkeypatch.setattr(clarabel, "SETUP_PER_BUILD", None)
     lp = _oscillator_lp()
     out = clarabel.solve(lp, 4.3, 200, exact=True, time_limit=0.0)
     assert out.status == FAILED and "MaxTime" in out.message
@@ -166,3 +167,15 @@ def test_a_negative_reach_value_steps_by_newton_on_phi():
     assert _newton_estimate(p, _Bracket(), None) == pytest.approx(1.7 + 1.66 / 40.0)
     assert _newton_estimate(point(1.7, -0.66, None), _Bracket(), None) == 3.4  # no slope
     assert _newton_estimate(point(1.7, -0.66, 0.1), _Bracket(), None) == 3.4  # capped at 2x
+
+
+def test_clarabel_is_not_started_where_its_setup_would_outlast_the_time_left():
+    # Clarabel's time limit stops neither its setup nor its first iteration: a solve begun
+    # 9 s before a 60 s limit (a 50-mass chain at N = 1600) ended 28 s past it.  Where
+    # they would outlast what is left (their estimate: SETUP_PER_BUILD times the seconds
+    # the LP took to build), the solver is not started and the failure says why
+    lp = _oscillator_lp("clarabel")
+    with pytest.raises(cf.SolverError, match="not started.*outlast the time limit"):
+        lp.solve(6.0, 400, exact=True, time_limit=1e-9)
+    sol = lp.solve(6.0, 400, exact=True, time_limit=60.0)
+    assert sol.backend == "clarabel" and sol.phi == 1.0

@@ -88,10 +88,10 @@ ELASTIC_PENALTY = 1e3
 #: ``MAX_ELASTIC_PENALTY`` (beyond it the reach LP's cost spans more digits than its rows)
 PENALTY_GROWTH = 10.0
 MAX_ELASTIC_PENALTY = 1e6
-#: ... where a reach solution past the target pays at least this much of ``phi`` for its
-#: slack (``rho sigma``; 14 on a 50-mass chain whose reach came from the slack, 5e-3 on a
-#: desensitized 5-mass chain's coarse grid, where raising ``rho`` only cost Clarabel its
-#: convergence)
+#: ``rho`` is raised where a reach solution past the target pays at least this much of
+#: ``phi`` for its slack (``rho sigma``: 14 on a 50-mass chain whose reach came from the
+#: slack; 5e-3 on a desensitized 5-mass chain's coarse grid, where raising ``rho`` only
+#: cost Clarabel its convergence)
 SLACK_SHARE = 0.1
 #: the exact LP counts as solved when its slack sigma <= tol (scaled rows): above the
 #: interior-point method's accuracy floor on badly scaled chains (slacks of 1e-8 seen),

@@ -139,9 +139,9 @@ def _newton_estimate(p, bracket, previous):
     """Root estimate from ``p``: Newton, else a secant, else a t_f^2 growth step.
 
     Where ``phi <= 0`` (the elastic slack is large: no input comes near the target) and
-    its derivative is positive, Newton on ``phi`` itself (``g`` has no slope there); a
-    ``phi`` convex in ``t_f`` puts that step above the root, where the bracket closes
-    from.  Without a slope the time doubles (after cut rows entered at the minimum of a
+    its derivative is positive, Newton on ``phi`` itself (``g`` has no slope there); where
+    ``phi`` is convex in ``t_f`` that step lands above the root, and the bracket closes
+    from there.  Without a slope the time doubles (after cut rows entered at the minimum of a
     50-mass chain, ``phi`` fell below 0 there and doubling cost ten LPs to come back).
     """
     slope = p.slope

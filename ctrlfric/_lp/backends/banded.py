@@ -9,13 +9,16 @@ marginals where the reach form asks for it (envelope theorem,
 ``ctrlfric._lp.banded.BandedForm.value_derivative``).
 """
 
+import time
+
 from ..outcome import FAILED, INFEASIBLE, SolveOutcome
 from .standard_form import run_standard
 
 __all__ = ["solve_banded"]
 
 
-def solve_banded(lp, tf, N, *, exact, derivative, time_limit, name, standard):
+def solve_banded(lp, tf, N, *, exact, derivative, time_limit, name, standard,
+                 setup_per_build=None):
     """The banded LP of ``lp`` at ``tf`` by the standard-form solver ``standard``.
 
     Parameters
@@ -32,12 +35,27 @@ def solve_banded(lp, tf, N, *, exact, derivative, time_limit, name, standard):
         The backend's name (``SampledSolution.backend``).
     standard : callable
         ``standard(lp, tol, polish, cache, time_limit) -> LPOutcome``.
+    setup_per_build : float, optional
+        For a solver whose setup and first iteration its time limit cannot stop
+        (Clarabel): their seconds per second of building the LP here (the build
+        measures the machine and the LP's size at once).  The solver is not
+        started where they would outlast the time left; the outcome is a failure
+        that names the time limit.
 
     Returns
     -------
     SolveOutcome
     """
+    started = time.perf_counter()
     program = lp.banded_form.build(tf, N, exact=exact)
+    built = time.perf_counter() - started
+    if time_limit is not None:
+        time_limit = max(time_limit - built, 0.0)
+        if setup_per_build is not None and time_limit < setup_per_build * built:
+            return SolveOutcome(FAILED, float(tf), backend=name, message=(
+                f"the LP solver {name!r} was not started at t_f = {tf:.6g} s, N = {N}: "
+                f"its setup (about {setup_per_build * built:.2g} s for this LP) would "
+                f"outlast the time limit ({time_limit:.2g} s left)"))
     out = run_standard(standard, program, lp.exact_tol if exact else lp.tol, polish=exact,
                        cache=lp.solver_cache, time_limit=time_limit)
     if out.status == "infeasible":

@@ -18,6 +18,12 @@ __all__ = ["NAME", "solve", "solve_standard"]
 
 NAME = "clarabel"
 
+#: seconds of Clarabel's setup and first iteration (which its time limit cannot stop) per
+#: second of building the banded LP: 3-4.4 for the setup alone on chains of 10-50 masses
+#: at N = 400-1600 (0.07-1.35 s), the first iteration about as long again.  A solve begun
+#: 9 s before a 60 s limit on a 50-mass chain at N = 1600 ended 28 s past it
+SETUP_PER_BUILD = 8.0
+
 
 def _stack_rows(blocks, n):
     """CSC matrix of row blocks: sparse matrices, or ``(columns, sign)`` for rows of the
@@ -99,4 +105,4 @@ def solve(lp, tf, N, *, exact=False, derivative=False, time_limit=None):
     """The banded LP of ``lp`` at ``tf`` by Clarabel (see
     ``ctrlfric._lp.backends.banded.solve_banded``)."""
     return solve_banded(lp, tf, N, exact=exact, derivative=derivative, time_limit=time_limit,
-                        name=NAME, standard=solve_standard)
+                        name=NAME, standard=solve_standard, setup_per_build=SETUP_PER_BUILD)
