@@ -125,15 +125,17 @@ def test_a_slack_penalty_too_weak_for_the_plant_is_raised(monkeypatch):
     stiffen = RestToRestLP.stiffen_penalty
 
     def recording(lp, sol):
+        rho = lp.elastic_penalty
         if not stiffen(lp, sol):
             return False
-        raised.append(sol)
+        raised.append((rho, sol))
         return True
 
     monkeypatch.setattr(RestToRestLP, "stiffen_penalty", recording)
     monkeypatch.setattr(RestToRestLP, "elastic_penalty", 1.0)
     res = cf.design_rest_to_rest(sys, xf, **kw)
-    assert raised and all(s.alpha > 1 and s.sigma >= sampled.SLACK_SHARE for s in raised)
+    assert raised and all(s.alpha > 1 and rho * s.sigma >= sampled.SLACK_SHARE
+                          for rho, s in raised)
     assert res.success and res.tf_certified
     assert abs(res.tf - ref.tf) <= 1e-7 * ref.tf
     assert res.lp_solves <= ref.lp_solves + 3
