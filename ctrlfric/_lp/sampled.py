@@ -123,6 +123,9 @@ class SampledSolution:
         The state bounds were checked between the samples within the solve
         (:attr:`RestToRestLP.inline_bound_cuts`) and hold: no
         ``ctrlfric._lp.cuts.find_bound_cuts`` is needed.
+    alpha, sigma : float
+        The LP's fraction of the manoeuvre and its slack (scaled; the exact
+        form: 1 and its slack), read by :meth:`RestToRestLP.stiffen_penalty`.
     """
 
     tf: float
@@ -137,8 +140,6 @@ class SampledSolution:
     #: 'clarabel' or 'highs' (the banded LP)
     backend: str = ""
     bounds_checked: bool = False
-    #: the reach LP's fraction ``alpha`` and slack ``sigma`` (scaled; exact form: 1 and
-    #: its slack)
     alpha: float = np.nan
     sigma: float = np.nan
 

@@ -234,13 +234,11 @@ def solve_form(form, state, tf, N, exact=False, derivative=False, time_limit=Non
     # basis whose vertex leaves the bounds was accepted by HiGHS only within its
     # tolerance (an ill-conditioned chain, 6e-4 seen): the banded LP answers instead
     refined = _refine(basis, A, const, lower, upper, x, lb, ub, tol)
-    if refined is None:
-        refined = np.clip(x, lb, ub)
-        if not _unrefined_stands(form, model, refined, N, exact):
-            # so will the bases at the next t_f be: banded for good at the second
-            return _hand_over(state, N)
-    x = refined
+    x = np.clip(x, lb, ub) if refined is None else refined
     z = model.states(x[:N])
+    if refined is None and not _unrefined_stands(form, x, z, N, exact):
+        # so will the bases at the next t_f be: banded for good at the second
+        return _hand_over(state, N)
     dphi = None
     if derivative and not exact:
         y = np.asarray(h.getSolution().row_dual)
@@ -249,9 +247,9 @@ def solve_form(form, state, tf, N, exact=False, derivative=False, time_limit=Non
     return "optimal", x[:N], x[ia], x[isg], z, iterations, dphi, checked
 
 
-def _unrefined_stands(form, model, x, N, exact):
-    """Whether HiGHS's own vertex ``x`` (clipped to the bounds) may answer where the
-    refined one leaves them.
+def _unrefined_stands(form, x, z, N, exact):
+    """Whether HiGHS's own vertex ``x`` (clipped to the bounds; ``z`` its scaled states,
+    propagated) may answer where the refined one leaves them.
 
     A reach LP far from the root (``phi`` farther than ``ESTIMATE_BEYOND`` from 1):
     the search steps on its value and slope alone, and takes cuts only near 1.  An
@@ -266,8 +264,7 @@ def _unrefined_stands(form, model, x, N, exact):
     if not exact:
         return abs(x[ia] - lp.elastic_penalty * x[isg] - 1.0) > ESTIMATE_BEYOND
     fixed = lp.fixed_final
-    final = model.states(x[:N])[fixed, -1]
-    return float(np.max(np.abs(final - (lp.xf / lp.state_scale)[fixed]))) <= CLIP_ABOVE
+    return float(np.max(np.abs(z[fixed, -1] - (lp.xf / lp.state_scale)[fixed]))) <= CLIP_ABOVE
 
 
 def _run(h, deadline):
