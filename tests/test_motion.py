@@ -681,3 +681,104 @@ def test_a_stiff_chain_with_friction_is_read_in_any_basis():
     spring = ct.ss([[0.0, 1.0], [-4.0, 0.0]], [[0.0], [1.0]], np.eye(2), 0)
     with pytest.raises(cf.CtrlfricError, match="outside the bounds"):  # needs u = 4
         GeneralManoeuvre(spring, [1.0, 0.0], umax=1.0)
+
+
+def test_the_schedule_lp_written_on_the_inputs_holds_every_row_on_the_true_states():
+    # the schedule LP has no state variables (its rows are the states' affine functions of
+    # the inputs): its input, propagated here by the continuous model of each mode (expm
+    # of the augmented matrix, not the LP's flows), must meet the target, keep the body
+    # forward at the samples of its sliding runs, at rest where the mode changes, and
+    # held by friction (|u_s| <= f_s) on its stuck intervals, at the LP's own t_f
+    from ctrlfric._lp.schedule import ScheduleLP
+    from ctrlfric.model.schedule import MotionSchedule
+
+    chain = cf.mass_spring_chain([1.0, 0.7, 1.3, 0.9], [400.0, 250.0, 600.0])
+    xf = cf.rigid_translation(chain, 0.02)
+    friction = cf.Friction(3.0, 2.0)
+    man = GeneralManoeuvre(chain, xf, umax=20.0, friction=friction)
+    lp = ScheduleLP(man)
+    N, tf = 80, 0.6
+    modes = np.r_[np.ones(30, int), np.zeros(12, int), np.ones(38, int)]
+    schedule = MotionSchedule(modes)
+    program = lp.build(tf, N, schedule)
+    assert program.c.size == N + 1  # the inputs and sigma: no state variables
+    sol = None
+    for t in tf * (1.0 + 0.05 * np.arange(20)):  # the first t_f of the schedule that reaches
+        sol = lp.solve(t, N, schedule)
+        if sol is not None:
+            break
+    assert sol is not None
+    plant = man.plant
+    n = plant.nstates
+    A, B, bf = plant.A, plant.B, plant.friction_column
+    P = np.eye(n) - np.outer(bf, plant.velocity_row) / plant.gain
+    dt = sol.tf / N
+    x = np.asarray(man.initial_state, float)
+    xs = [x]
+    for k in range(N):
+        stuck = modes[k] == 0
+        Am, Bm = (P @ A, P @ B) if stuck else (A, np.column_stack([B, bf]))
+        drive = sol.inputs[:, k] if stuck else np.r_[sol.inputs[:, k], -friction.coulomb]
+        E = expm(np.block([[Am, Bm], [np.zeros((Bm.shape[1], n + Bm.shape[1]))]]) * dt)
+        x = E[:n, :n] @ x + E[:n, n:] @ drive
+        xs.append(x)
+    X = np.column_stack(xs)
+    assert np.allclose(X, sol.states, rtol=0, atol=1e-9 * np.abs(X).max())
+    assert man.scaled_error(X[:, -1]) < 1e-7
+    v = plant.velocity_row @ X
+    speed = 0.02 / sol.tf
+    changes = np.flatnonzero(np.diff(modes)) + 1
+    assert np.abs(v[changes]).max() < 1e-7 * speed
+    sliding = [k for k in range(1, N) if modes[k] == modes[k - 1] == 1]
+    assert v[sliding].min() > -1e-9 * speed
+    force = [plant.applied_force(X[:, k], sol.inputs[:, k]) for k in range(30, 42)]
+    assert np.max(np.abs(force)) <= friction.static * (1 + 1e-6)
+
+
+def test_the_schedule_lp_keeps_its_time_limit_over_every_round_and_attempt(monkeypatch):
+    # one reach call had run 12 cut rounds of 3 HiGHS attempts, each with the whole time
+    # left: 113 s for a 60 s limit on a 20-mass chain.  The limit now bounds the call: a
+    # limit already spent raises OutOfTime (a SolverError) before HiGHS is started
+    from ctrlfric._lp import schedule as module
+    from ctrlfric._lp.budget import OutOfTime
+    from ctrlfric.model.schedule import MotionSchedule
+
+    chain = cf.mass_spring_chain([1.0, 0.7], [400.0])
+    man = GeneralManoeuvre(chain, cf.rigid_translation(chain, 0.02), umax=20.0,
+                           friction=cf.Friction(3.0, 2.0))
+    lp = module.ScheduleLP(man)
+    schedule = MotionSchedule.constant(1, 40)
+    calls = []
+    real = module.run_standard
+    monkeypatch.setattr(module, "run_standard",
+                        lambda *a, **kw: calls.append(kw["time_limit"]) or real(*a, **kw))
+    with pytest.raises(OutOfTime, match="time limit"):
+        lp.reach(0.5, 40, schedule, time_limit=-1.0)
+    assert calls == []
+    sigma, _ = lp.reach(0.5, 40, schedule, time_limit=30.0)
+    assert np.isfinite(sigma) and calls and all(0 < left <= 30.0 for left in calls)
+    assert calls == sorted(calls, reverse=True)  # each round gets what is left
+
+
+def test_a_violated_sliding_interval_is_cut_at_its_spread_and_a_creeping_one_deeper():
+    from ctrlfric._lp.schedule import CREEP_DIP, SPREAD, sign_cut_limit
+
+    floor = 1e-7
+    assert sign_cut_limit(np.array([200.0, -0.6]) * floor, floor) == -0.5 * floor
+    assert sign_cut_limit(np.array([50.0, -5.0]) * floor, floor) == -CREEP_DIP * floor
+    # the cuts of one solution of a 4-mass chain: every interval cut holds the spread
+    from ctrlfric._lp.schedule import ScheduleLP
+    from ctrlfric.model.schedule import MotionSchedule
+
+    chain = cf.mass_spring_chain([1.0, 0.7, 1.3, 0.9], [400.0, 250.0, 600.0])
+    man = GeneralManoeuvre(chain, cf.rigid_translation(chain, 0.02), umax=20.0,
+                           friction=cf.Friction(3.0, 2.0))
+    lp = ScheduleLP(man)
+    N, schedule = 80, MotionSchedule.constant(1, 80)
+    tf = next(t for t in 0.5 * 1.05 ** np.arange(30)
+              if lp._solve_once(t, N, schedule, None)[0] <= 1e-9)
+    sigma, x = lp._solve_once(tf, N, schedule, None)
+    added = lp.add_cuts(tf, N, schedule, x)
+    assert added > 0  # this solution rides the floor between its points
+    cut = [fracs for fracs in lp.cuts.values() if fracs]
+    assert cut and all({round(f, 9) for f in SPREAD} <= fracs for fracs in cut)

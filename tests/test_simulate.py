@@ -1,5 +1,6 @@
 """The stick-slip simulator against closed forms and an independent integrator."""
 
+import control as ct
 import numpy as np
 import pytest
 
@@ -221,3 +222,29 @@ def test_both_simulators_slide_on_where_the_force_sits_on_the_static_friction():
     steps = [(t, k) for t, k in ivp.events if k != "reversal"][:n]
     assert [k for _, k in exact.events] == [k for _, k in steps]
     assert np.allclose([t for t, _ in exact.events], [t for t, _ in steps], rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("general", [False, True])
+def test_a_body_at_rest_to_rounding_at_a_sample_is_held_under_rest_velocity(general):
+    # 1 kg at 1e-13 m/s under u = f_c (no net force) to t = 1e-3 s, then u = 1.2 N between
+    # f_c = 1 and f_s = 1.5: by the Coulomb model as written the body slides on forever
+    # (a = 0.2 m/s^2, v(1) ~ 0.2 m/s); with rest_velocity above its speed it is at rest
+    # from the sample, held by static friction
+    sys = cf.mass_spring_chain([1.0], [])
+    friction = cf.Friction(static=1.5, coulomb=1.0)
+    if general:  # the same body read as a general plant (friction by name)
+        sys = ct.ss(np.asarray(sys.A), np.column_stack([np.asarray(sys.B)] * 2), np.eye(2),
+                    0, inputs=["u", "Ff"], outputs=["x", "body"])
+        friction = cf.Friction(static=1.5, coulomb=1.0, velocity="body", input="Ff")
+    time, inputs, x0 = [0.0, 1e-3, 1.0], [1.0, 1.2], [0.0, 1e-13]
+    inputs = np.atleast_2d(inputs) if general else inputs
+    slides = cf.friction_response(sys, time, inputs, friction, x0)
+    held = cf.friction_response(sys, time, inputs, friction, x0, rest_velocity=1e-12)
+    assert slides.final_state[1] == pytest.approx(0.2 * (1.0 - 1e-3), rel=1e-9)
+    assert held.final_state[1] == 0.0
+    assert held.final_state[0] == pytest.approx(1e-16, rel=1e-6)
+    assert (1e-3, "stick") in [(round(t, 12), kind) for t, kind in held.events]
+    # a force friction cannot hold is not taken for rest
+    pushed = cf.friction_response(sys, time, np.asarray(inputs) * 2.0, friction, x0,
+                                  rest_velocity=1e-12)
+    assert pushed.final_state[1] > 1.0

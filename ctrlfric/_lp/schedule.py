@@ -18,22 +18,29 @@ rest-to-rest problem is linear (friction is known on every interval):
   samples and the points between them;
 * bounds per control (Eq. 13); ``x_0`` and ``x_N`` fixed (Eq. 5).
 
-Variables are scaled (states by the ``variable_scale`` of
-:class:`~ctrlfric.model.motion.GeneralManoeuvre`, controls by their spans; the
-final state's error ``sigma`` in its accuracy scale ``D``, ``state_scale``),
-rows by their largest coefficient, and the LP is solved by HiGHS's dual simplex
-with absolute tolerance ``tol`` (1e-9 by default; the interior point where the
-simplex stalls past ``SIMPLEX_ITERATIONS_PER_SIZE``).  Each row holds to ``tol``
-whatever the size of the move.  The final-state rows are written on the inputs, so
-the input's own final state meets ``sigma`` to that and to the accuracy of the
-flows (:func:`ctrlfric.model.exponential.zoh_flows`: 3e-8 of ``D`` on a stiff
-2-mass chain in a random basis at N = 45; written through the state variables it
-had been 2.4e-6 on a 5-mass one).  What a user gets is the verification's figure,
+The LP's variables are the scaled inputs and the final state's error ``sigma``
+only: with the schedule fixed, the state at every sample is an affine function of
+the inputs before it (``z_k = a_k + Z_k w``, the product of the modes' flows), so
+every row is written on the inputs (:func:`_condensed`; lower-triangular, as the
+plant is causal).  Inputs are scaled by their spans, states by the
+``variable_scale`` ``D`` of :class:`~ctrlfric.model.motion.GeneralManoeuvre`
+before the rows are formed, ``sigma`` in its accuracy scale (``state_scale``);
+velocity rows are divided by the largest ``|c_v D|`` and force rows by ``f_s``,
+and the LP is solved by HiGHS's dual simplex with absolute tolerance ``tol``
+(1e-9 by default; the interior point where the simplex stalls past
+``SIMPLEX_ITERATIONS_PER_SIZE``).  Each row holds to ``tol`` whatever the size of
+the move, and the input's own final state meets ``sigma`` to that and to the
+accuracy of the flows (:func:`ctrlfric.model.exponential.zoh_flows`: 3e-8 of
+``D`` on a stiff 2-mass chain in a random basis at N = 45).  Without the state
+variables and their ``N n`` equations the LP is ``n + 1`` times smaller: one
+LP of a 10-mass chain at N = 400 took 7.3 s with them and takes 0.23 s.  What a
+user gets is the verification's figure,
 :func:`ctrlfric.simulation.verify_motion.verify_motion`'s propagation of the input
 within ``verify.linear_rtol`` (1e-6 of ``D``).
 """
 
 from dataclasses import dataclass
+from time import perf_counter
 
 import numpy as np
 import scipy.sparse as sp
@@ -45,8 +52,9 @@ from ..model.intersample import MAX_POINTS, POINTS_PER_PERIOD, fastest_period
 from ..model.schedule import STUCK
 from .backends.highs import solve_standard
 from .backends.standard_form import LinearProgram, run_standard
+from .budget import OutOfTime
 
-__all__ = ["ScheduleLP", "ScheduleSolution", "FEASIBLE_SIGMA"]
+__all__ = ["ScheduleLP", "ScheduleSolution", "FEASIBLE_SIGMA", "sign_cut_limit"]
 
 #: a final-state error (scaled by D) up to this counts as reaching the target
 FEASIBLE_SIGMA = 1e-9
@@ -54,8 +62,21 @@ FEASIBLE_SIGMA = 1e-9
 MIN_ROW_POINTS = 2
 #: points per interval at which a solution is checked for cuts
 CUT_POINTS = 64
+#: an interval whose body velocity stays within this many velocity floors creeps (it is
+#: settled into a stuck interval: ``ctrlfric._lp.schedule_search.settled_schedule``)
+CREEP_FLOORS = 100.0
+#: a creeping interval is cut only where its velocity dips below this many floors
+#: against its sense: the cut rounds chased sub-floor dips of 1.4 floors (1e-7 of the
+#: move's speed) through 12 rounds of 130-330 cuts on a 2-mass chain in a random basis
+#: at N = 400; the design settles such intervals into stuck ones, and the
+#: verification judges the travel against the schedule of those that stay (1e-6 L)
+CREEP_DIP = 10.0
 #: rounds of cuts at one t_f
 MAX_CUT_ROUNDS = 12
+#: fractions of an interval cut together with its worst point: with the worst point and
+#: the extreme next to it alone, a 5-mass chain in a random basis at N = 400 went through
+#: 12 rounds of 40-65 cuts each (the dip moved between the new points, 30 floors deep)
+SPREAD = tuple(np.arange(1, 8) / 8)
 #: the dual simplex's iterations per row and column before the interior point takes over:
 #: HiGHS's dual simplex stalled for a whole 60 s budget on one 88-interval schedule LP (a
 #: 4-mass chain in a random basis) that it solves in 1,100-1,200 iterations at the t_f
@@ -144,118 +165,103 @@ class ScheduleLP:
 
     # -- the LP -----------------------------------------------------------------------
     def build(self, tf, N, schedule):
-        """The ``ctrlfric._lp.backends.standard_form.LinearProgram`` (variables
-        ``[w_0, z_1, w_1, z_2, ..., w_{N-1}, z_N]``)."""
-        m, plant = self.m, self.plant
-        n, nu = plant.nstates, plant.ncontrols
-        D, s = self.D, self.span
+        """The ``ctrlfric._lp.backends.standard_form.LinearProgram`` over the scaled inputs
+        and the final error, ``[w_0, ..., w_{N-1}, sigma]`` (the states eliminated:
+        :meth:`_rows_at` lists each sample's rows on ``(z_k, w_k)``, :func:`_condensed`
+        writes them on the inputs)."""
+        plant = self.plant
         modes = schedule.array() if plant.frictional else np.ones(N, int)
-        stride = nu + n
-        nvar = N * stride
-        w_at = lambda k: k * stride  # noqa: E731
-        z_at = lambda k: (k - 1) * stride + nu  # noqa: E731  (k >= 1)
-        eq, ub = _Rows(nvar), _Rows(nvar)
-        z0 = m.initial_state / D
-        if plant.frictional:
-            cv_z = plant.velocity_row * D
-            vnorm = np.abs(cv_z).max()
-            rx, ru = plant.force_rows()
-            fscale = max(m.static, 1e-300)
-            rx_z, ru_w = rx * D / fscale, ru * s / fscale
-            # where no control acts on the body at once (an actuator with a lag), the force
-            # on it is continuous: it breaks away as the force reaches f_s (no margin)
-            direct = bool(np.any(ru != 0))
-        steps = []
-        for k in range(N):
-            mode = int(modes[k])
-            flows = self.flows(tf, N, mode)
-            Phi, Gam = flows[-1]
-            friction = 0.0 if (not plant.frictional or mode == STUCK) else -mode * m.coulomb
-            Pz = Phi * D[None, :] / D[:, None]
-            Gw = Gam[:, :nu] * s[None, :] / D[:, None]
-            const = (Gam[:, nu] * friction / D) if plant.frictional else np.zeros(n)
-            steps.append((Pz, Gw, const))
-            # z_{k+1} - Pz z_k - Gw w_k = const
-            cols = [(z_at(k + 1), np.eye(n)), (w_at(k), -Gw)]
-            rhs = const.copy()
-            if k == 0:
-                rhs += Pz @ z0
-            else:
-                cols.append((z_at(k), -Pz))
-            eq.add(cols, rhs, rhs)
-            if not plant.frictional:
-                continue
-            prev = int(modes[k - 1]) if k else None
-            zk = None if k == 0 else z_at(k)
-            if mode != STUCK:
-                cz, cw, c0 = self._sign_rows(tf, N, mode)  # s v > eps inside the interval
-                self._point(ub, zk, z0, w_at(k), -mode * cz, -mode * cw,
-                            mode * c0 * friction - self.floor / vnorm)
-                if k == 0 or prev != mode:  # a run starts: breakaway (Eq. 11)
-                    lim = -(m.static + (self.margin if direct else 0.0)) / fscale
-                    self._point(ub, zk, z0, w_at(k), -mode * rx_z[None, :],
-                                -mode * ru_w[None, :], [lim])
-            else:
-                cz, cw = self._stiction_rows(tf, N)  # |u_s| <= f_s over the interval
-                ones = np.ones(cz.shape[0])
-                self._point(ub, zk, z0, w_at(k), np.vstack([cz, -cz]), np.vstack([cw, -cw]),
-                            np.r_[ones, ones])
-            cuts = self.cuts.get((N, k))
-            if cuts:  # rows where a solution crossed
-                fracs = tuple(sorted(cuts))
-                key = ("cuts", round(tf, 15), N, mode, fracs)
-                rows = self._flows.get(key)
-                if rows is None:
-                    rows = self._flows[key] = self._dense_rows(tf, N, mode, fracs)
-                cz, cw, c0 = rows
-                if mode != STUCK:
-                    self._point(ub, zk, z0, w_at(k), -mode * cz[0::2], -mode * cw[0::2],
-                                mode * c0[0::2] * friction - self.floor / vnorm)
-                else:
-                    fz, fw = cz[1::2], cw[1::2]
-                    self._point(ub, zk, z0, w_at(k), np.vstack([fz, -fz]),
-                                np.vstack([fw, -fw]), np.ones(2 * len(fracs)))
-            if k + 1 < N:  # at the next sample: v = 0 where the mode changes, else s v > eps
-                row = cv_z / vnorm
-                if int(modes[k + 1]) != mode:
-                    eq.add([(z_at(k + 1), row[None, :])], [0.0], [0.0])
-                elif mode != STUCK:
-                    ub.add([(z_at(k + 1), -mode * row[None, :])], [-np.inf],
-                           [-self.floor / vnorm])
-        lb = np.empty(nvar)
-        up = np.empty(nvar)
-        for k in range(N):
-            lb[w_at(k):w_at(k) + nu] = m.umin / s
-            up[w_at(k):w_at(k) + nu] = m.umax / s
-            lb[z_at(k + 1):z_at(k + 1) + n] = -np.inf
-            up[z_at(k + 1):z_at(k + 1) + n] = np.inf
-        # the final state within sigma of its target, sigma minimised (the reach measure:
-        # 0 where t_f is feasible, and HiGHS always has a feasible LP to answer on), written
-        # on the inputs themselves (z_N = M z_0 + sum_k G_k w_k + c): through the state
-        # variables it would add up the N state equations' residuals
-        sigma = nvar
-        gains, offset = _final_map(steps, z0)
-        weight = self.final_weight[:, None]
-        target = self.final_weight * (m.final_state / D - offset)
-        for sign in (1.0, -1.0):
-            ub.add([(w_at(k), sign * weight * G) for k, G in enumerate(gains)]
-                   + [(sigma, -np.ones((n, 1)))], np.full(n, -np.inf), sign * target)
-        A_eq, lo_eq, _ = eq.matrix(nvar + 1)
-        A_ub, _, hi_ub = ub.matrix(nvar + 1)
-        c = np.zeros(nvar + 1)
-        c[sigma] = 1.0
-        return LinearProgram(c=c, A_eq=A_eq, b_eq=lo_eq, A_ub=A_ub, b_ub=hi_ub,
-                             lb=np.r_[lb, 0.0], ub=np.r_[up, np.inf])
+        steps = [self._step(tf, N, int(mode)) for mode in modes]
+        rows = [self._rows_at(tf, N, modes, k) for k in range(N)]
+        D = self.D
+        A_eq, b_eq, A_ub, b_ub = _condensed(steps, rows, self.m.initial_state / D,
+                                            self.final_weight, self.m.final_state / D)
+        nw = N * plant.ncontrols
+        c = np.zeros(nw + 1)
+        c[nw] = 1.0
+        m, s = self.m, self.span
+        return LinearProgram(c=c, A_eq=A_eq, b_eq=b_eq, A_ub=A_ub, b_ub=b_ub,
+                             lb=np.r_[np.tile(m.umin / s, N), 0.0],
+                             ub=np.r_[np.tile(m.umax / s, N), np.inf])
 
-    def _point(self, rows, zk, z0, wk, cz, cw, limit):
-        """``cz z_k + cw w_k <= limit`` row by row (``z_0`` substituted at ``k = 0``)."""
-        rhs = np.asarray(limit, float).copy()
-        cols = [(wk, cw)]
-        if zk is None:
-            rhs -= cz @ z0
+    def _step(self, tf, N, mode):
+        """``(Pz, Gw, const)`` of one interval: ``z_{k+1} = Pz z_k + Gw w_k + const`` in the
+        scaled states and inputs (``const`` the friction of a sliding mode)."""
+        key = ("step", round(tf, 15), N, mode)
+        hit = self._flows.get(key)
+        if hit is None:
+            plant, D = self.plant, self.D
+            nu = plant.ncontrols
+            Phi, Gam = self.flows(tf, N, mode)[-1]
+            friction = self._friction(mode)
+            const = Gam[:, nu] * friction / D if plant.frictional else np.zeros(plant.nstates)
+            hit = self._flows[key] = (Phi * D[None, :] / D[:, None],
+                                      Gam[:, :nu] * self.span[None, :] / D[:, None], const)
+        return hit
+
+    def _friction(self, mode):
+        """The friction force of a mode on the body (``-s f_c`` sliding in sense ``s``, 0
+        stuck or without friction: the clamped model has no friction input)."""
+        if not self.plant.frictional or mode == STUCK:
+            return 0.0
+        return -mode * self.m.coulomb
+
+    def _rows_at(self, tf, N, modes, k):
+        """The rows on ``(z_k, w_k)`` at sample ``k < N``: ``[(Cz, Cw, hi, equal)]``, rows
+        ``Cz z_k + Cw w_k <= hi`` (``== hi`` where ``equal``).
+
+        Interval ``k`` of a sliding mode: the sign rows at its points, and breakaway
+        where a run starts; of the stuck mode: ``|u_s| <= f_s`` at its start and points;
+        the cut rows (:meth:`add_cuts`).  At the sample itself (``0 < k < N``): ``v = 0``
+        where the mode changes, else the sign row of a sliding run."""
+        plant, m = self.plant, self.m
+        out = []
+        if not plant.frictional:
+            return out
+        nu = plant.ncontrols
+        vnorm = np.abs(plant.velocity_row * self.D).max()
+        floor = self.floor / vnorm
+        mode = int(modes[k])
+        prev = int(modes[k - 1]) if k else None
+        if k > 0:  # at the sample: v = 0 where the mode changes, else s v > eps
+            row = (plant.velocity_row * self.D / vnorm)[None, :]
+            if prev != mode:
+                out.append((row, np.zeros((1, nu)), np.zeros(1), True))
+            elif mode != STUCK:
+                out.append(_upper(-mode * row, np.zeros((1, nu)), [-floor]))
+        friction = self._friction(mode)
+        if mode != STUCK:
+            cz, cw, c0 = self._sign_rows(tf, N, mode)  # s v > eps inside the interval
+            out.append(_upper(-mode * cz, -mode * cw, mode * c0 * friction - floor))
+            if k == 0 or prev != mode:  # a run starts: breakaway (Eq. 11)
+                rx, ru = plant.force_rows()
+                fscale = max(m.static, 1e-300)
+                # where no control acts on the body at once (an actuator with a lag), the
+                # force on it is continuous: it breaks away as the force reaches f_s
+                direct = bool(np.any(ru != 0))
+                lim = -(m.static + (self.margin if direct else 0.0)) / fscale
+                out.append(_upper(-mode * (rx * self.D / fscale)[None, :],
+                                  -mode * (ru * self.span / fscale)[None, :], [lim]))
         else:
-            cols.append((zk, cz))
-        rows.add(cols, np.full(rhs.size, -np.inf), rhs)
+            cz, cw = self._stiction_rows(tf, N)  # |u_s| <= f_s over the interval
+            out.append(_upper(np.vstack([cz, -cz]), np.vstack([cw, -cw]),
+                              np.ones(2 * cz.shape[0])))
+        cuts = self.cuts.get((N, k))
+        if cuts:  # rows where a solution crossed
+            fracs = tuple(sorted(cuts))
+            key = ("cuts", round(tf, 15), N, mode, fracs)
+            rows = self._flows.get(key)
+            if rows is None:
+                rows = self._flows[key] = self._dense_rows(tf, N, mode, fracs)
+            cz, cw, c0 = rows
+            if mode != STUCK:
+                out.append(_upper(-mode * cz[0::2], -mode * cw[0::2],
+                                  mode * c0[0::2] * friction - floor))
+            else:
+                fz, fw = cz[1::2], cw[1::2]
+                out.append(_upper(np.vstack([fz, -fz]), np.vstack([fw, -fw]),
+                                  np.ones(2 * len(fracs))))
+        return out
 
     def _model(self, mode):
         """``(A, B)`` of a mode: sliding ``(A, [B, b_f])``, stuck the clamped model with a
@@ -329,10 +335,10 @@ class ScheduleLP:
         stuck; returns the number of new cuts."""
         if not self.plant.frictional:
             return 0
-        plant, nu, n = self.plant, self.plant.ncontrols, self.plant.nstates
-        X = np.reshape(x, (N, nu + n))
-        z = np.vstack([self.m.initial_state / self.D, X[:, nu:]])
+        plant, nu = self.plant, self.plant.ncontrols
         modes = schedule.array()
+        W = np.reshape(x, (N, nu))
+        z = self._scaled_states(tf, N, modes, W)
         vnorm = np.abs(plant.velocity_row * self.D).max()
         floor = self.floor / vnorm
         new = 0
@@ -340,10 +346,10 @@ class ScheduleLP:
             mode = int(modes[k])
             cz, cw, c0 = self._dense(tf, N, mode)
             friction = 0.0 if mode == STUCK else -mode * self.m.coulomb
-            values = cz @ z[k] + cw @ X[k, :nu] + c0 * friction
+            values = cz @ z[k] + cw @ W[k] + c0 * friction
             if mode != STUCK:  # the margin above the floor, row 0 of each point
                 margin = mode * values[0::2] - floor
-                near, limit, row = 3.0 * floor, -0.5 * floor, 0
+                near, limit, row = 3.0 * floor, sign_cut_limit(margin, floor), 0
             else:  # the margin below f_s, row 1
                 margin = 1.0 - np.abs(values[1::2])
                 near, limit, row = 1e-3, -self.tol, 1
@@ -359,13 +365,16 @@ class ScheduleLP:
 
             def gap(theta, k=k, mode=mode, friction=friction, row=row):
                 a, b, c = self._dense_rows(tf, N, mode, [theta])
-                value = a[row] @ z[k] + b[row] @ X[k, :nu] + c[row] * friction
+                value = a[row] @ z[k] + b[row] @ W[k] + c[row] * friction
                 return mode * value - floor if row == 0 else 1.0 - abs(value)
 
             best = minimize_scalar(gap, bounds=(lo, max(hi, lo + 1e-9)), method="bounded",
                                    options={"xatol": 1e-6})
             cuts = self.cuts.setdefault((N, k), set())
-            for theta, value in ((frac, margin[worst]), (float(best.x), float(best.fun))):
+            found = [(frac, margin[worst]), (float(best.x), float(best.fun))]
+            if min(value for _, value in found) < limit:  # and the spread of the interval
+                found += [(theta, -np.inf) for theta in SPREAD]
+            for theta, value in found:
                 if value < limit and round(theta, 9) not in cuts:
                     cuts.add(round(theta, 9))
                     new += 1
@@ -377,14 +386,18 @@ class ScheduleLP:
 
         A reaching solution is checked between the rows' points (:meth:`add_cuts`); rows
         it violates are added and the LP solved again, up to ``MAX_CUT_ROUNDS`` times
-        (cuts only remove inputs, so a ``t_f`` that does not reach stays so)."""
+        (cuts only remove inputs, so a ``t_f`` that does not reach stays so).
+        ``time_limit`` (seconds) bounds the whole call, every round and every HiGHS
+        attempt of it, and :class:`~ctrlfric._lp.budget.OutOfTime` is raised where it
+        passes (one such call of a 20-mass chain had taken 113 s for a 60 s limit)."""
+        deadline = None if time_limit is None else perf_counter() + time_limit
         for _ in range(MAX_CUT_ROUNDS):
-            sigma, x = self._solve_once(tf, N, schedule, time_limit)
+            sigma, x = self._solve_once(tf, N, schedule, deadline)
             if x is None or sigma > FEASIBLE_SIGMA or not self.add_cuts(tf, N, schedule, x):
                 return sigma, x
         return sigma, x
 
-    def _solve_once(self, tf, N, schedule, time_limit):
+    def _solve_once(self, tf, N, schedule, deadline):
         lp = self.build(tf, N, schedule)
         self.solves += 1
         out = None
@@ -395,7 +408,12 @@ class ScheduleLP:
         attempts = (_highs("highs-ds", max(int(SIMPLEX_ITERATIONS_PER_SIZE * size), 1)),
                     _highs("highs-ipm"), _highs("highs-ds", presolve=False))
         for attempt in attempts:
-            out = run_standard(attempt, lp, self.tol, time_limit=time_limit)
+            left = None if deadline is None else deadline - perf_counter()
+            if left is not None and left <= 0:
+                raise OutOfTime(f"the schedule LP at t_f = {tf:.6g} s (N = {N}) passed the "
+                                "design's time limit (ctrlfric.config 'design.max_seconds'); "
+                                "raise it, or try another num_samples")
+            out = run_standard(attempt, lp, self.tol, time_limit=left)
             if out.status in ("optimal", "infeasible"):
                 break
         if out.status == "infeasible":
@@ -414,32 +432,105 @@ class ScheduleLP:
         return self.solution(tf, N, schedule, x)
 
     def solution(self, tf, N, schedule, x):
-        """Physical inputs and states of the LP's variables ``x``."""
-        plant, m = self.plant, self.m
-        n, nu = plant.nstates, plant.ncontrols
-        stride = nu + n
-        X = np.reshape(x, (N, stride))
-        inputs = (X[:, :nu] * self.span[None, :]).T
-        states = np.column_stack([m.initial_state, (X[:, nu:] * self.D[None, :]).T])
+        """Physical inputs and states of the LP's inputs ``x`` (the states propagated)."""
+        plant = self.plant
         modes = schedule.array() if plant.frictional else np.ones(N, int)
-        friction = [None if (plant.frictional and md == STUCK)
-                    else (-md * m.coulomb if plant.frictional else 0.0) for md in modes]
+        W = np.reshape(x, (N, plant.ncontrols))
+        inputs = (W * self.span[None, :]).T
+        states = (self._scaled_states(tf, N, modes, W) * self.D[None, :]).T
+        friction = [None if (plant.frictional and md == STUCK) else self._friction(md)
+                    for md in modes]
         return ScheduleSolution(float(tf), inputs, states, friction)
 
+    def _scaled_states(self, tf, N, modes, W):
+        """``z_0 .. z_N`` (rows) of the scaled inputs ``W`` (rows ``w_k``), by the steps of
+        :meth:`_step`."""
+        z = np.empty((N + 1, self.plant.nstates))
+        z[0] = self.m.initial_state / self.D
+        for k in range(N):
+            Pz, Gw, const = self._step(tf, N, int(modes[k]))
+            z[k + 1] = Pz @ z[k] + Gw @ W[k] + const
+        return z
 
-def _final_map(steps, z0):
-    """``([G_k], c)`` with ``z_N = sum_k G_k w_k + c`` for the scaled state equations
-    ``z_{k+1} = Pz_k z_k + Gw_k w_k + const_k`` in ``steps`` from ``z_0``."""
-    n = z0.size
-    M = np.eye(n)
-    gains = [None] * len(steps)
-    offset = np.zeros(n)
-    for k in range(len(steps) - 1, -1, -1):
+
+def sign_cut_limit(margin, floor):
+    """The margin above the floor below which a sliding interval is cut: ``-floor / 2``
+    (a body kept moving), ``-CREEP_DIP floor`` where the interval creeps (its velocity
+    within ``CREEP_FLOORS`` floors at every point: ``margin``, the velocity less the
+    floor at the interval's points, at most ``(CREEP_FLOORS - 1) floor``).
+
+    Examples
+    --------
+    >>> sign_cut_limit(np.array([5.0, -2.0, 40.0]), 1.0), sign_cut_limit(np.array([500.0]), 1.0)
+    (-10.0, -0.5)
+    """
+    if np.max(margin) <= (CREEP_FLOORS - 1.0) * floor:
+        return -CREEP_DIP * floor
+    return -0.5 * floor
+
+
+def _upper(Cz, Cw, hi):
+    """Rows ``Cz z_k + Cw w_k <= hi`` in the form of :meth:`ScheduleLP._rows_at`."""
+    return Cz, Cw, np.asarray(hi, float), False
+
+
+def _condensed(steps, rows, z0, weight, target):
+    """The rows of every sample written on the inputs, and the final rows.
+
+    With ``z_{k+1} = Pz_k z_k + Gw_k w_k + const_k`` (``steps``) from ``z_0``, the state
+    at sample ``k`` is ``a_k + Z_k w`` (``Z_k`` nonzero on the inputs before ``k``); each
+    row ``Cz z_k + Cw w_k`` of ``rows[k]`` becomes ``(Cz Z_k) w + Cw w_k`` with its bound
+    shifted by ``Cz a_k``, and the final rows are ``+-weight (z_N - target) <= sigma``
+    (``sigma`` the last variable).  Returns ``(A_eq, b_eq, A_ub, b_ub)``, sparse with
+    the lower-triangular pattern of a causal plant.
+    """
+    N, n, nu = len(steps), z0.size, steps[0][1].shape[1]
+    nw = N * nu
+    Z = np.zeros((n, nw))
+    a = np.asarray(z0, float).copy()
+    kinds = {True: _Sparse(nw + 1), False: _Sparse(nw + 1)}
+    for k in range(N):
+        cols = k * nu
+        for Cz, Cw, hi, equal in rows[k]:
+            block = np.hstack([Cz @ Z[:, :cols], Cw])
+            kinds[equal].add(block, 0, hi - Cz @ a)
         Pz, Gw, const = steps[k]
-        gains[k] = M @ Gw
-        offset += M @ const
-        M = M @ Pz
-    return gains, offset + M @ z0
+        Z[:, :cols] = Pz @ Z[:, :cols]
+        Z[:, cols:cols + nu] = Gw
+        a = Pz @ a + const
+    F = weight[:, None] * Z
+    miss = weight * (target - a)
+    ones = np.ones((n, 1))
+    for sign in (1.0, -1.0):
+        block = np.hstack([sign * F, -ones])
+        kinds[False].add(block, 0, sign * miss)
+    A_eq, b_eq = kinds[True].matrix()
+    A_ub, b_ub = kinds[False].matrix()
+    return A_eq, b_eq, A_ub, b_ub
+
+
+class _Sparse:
+    """CSR rows collected as dense blocks that start at a column (the condensed rows)."""
+
+    def __init__(self, ncol):
+        self.ncol = ncol
+        self.data, self.indices, self.lengths, self.rhs = [], [], [], []
+
+    def add(self, block, start, rhs):
+        r, w = block.shape
+        self.data.append(block.ravel())
+        self.indices.append(np.tile(np.arange(start, start + w), r))
+        self.lengths.append(np.full(r, w))
+        self.rhs.append(np.broadcast_to(np.asarray(rhs, float), (r,)))
+
+    def matrix(self):
+        if not self.data:
+            return sp.csr_matrix((0, self.ncol)), np.zeros(0)
+        indptr = np.r_[0, np.cumsum(np.concatenate(self.lengths))]
+        A = sp.csr_matrix((np.concatenate(self.data), np.concatenate(self.indices), indptr),
+                          shape=(indptr.size - 1, self.ncol))
+        A.eliminate_zeros()
+        return A, np.concatenate(self.rhs)
 
 
 class _Rows:

@@ -30,7 +30,7 @@ import numpy as np
 
 from ..model.schedule import MotionSchedule
 from .budget import OutOfTime
-from .schedule import FEASIBLE_SIGMA
+from .schedule import CREEP_FLOORS, FEASIBLE_SIGMA
 from .sign_milp import SignMILP
 
 __all__ = ["ScheduleDesign", "schedule_minimum_time", "milp_schedule", "improve_schedule",
@@ -50,8 +50,6 @@ MOVE_GAIN = 1e-6
 MILP_GROWTHS = 3
 #: relative width of the MILP's t_f bracket
 MILP_RTOL = 1e-2
-#: an interval whose body velocity stays within this many velocity floors creeps
-CREEP_FLOORS = 100.0
 
 
 @dataclass

@@ -444,7 +444,7 @@ def _simulation(modes, t, u, method):
 
 
 def friction_response(sys, time, inputs, friction=None, initial_state=0, *, x0=None,
-                      method="exact"):
+                      method="exact", rest_velocity=0.0):
     """Response of the plant with static and Coulomb friction, the paper's equations (2)-(3).
 
     python-control names its simulations ``*_response`` (``forced_response``,
@@ -468,6 +468,16 @@ def friction_response(sys, time, inputs, friction=None, initial_state=0, *, x0=N
         Initial state (alias ``x0``); 0 means rest at the origin.
     method : {'exact', 'ivp'}
         Exact piecewise matrix exponentials, or solve_ivp (DOP853).
+    rest_velocity : float, optional
+        A sliding body whose speed at a grid point (where the input changes) is at
+        most this (physical units), and whose force there friction can hold
+        (``|u_s| <= f_s``), is at rest from that point: the resolution of a sampled
+        input that brings the body to rest *at* a sample (a design of a
+        :class:`~ctrlfric.MotionSchedule` holds its velocity at zero there to the LP's
+        tolerance, 3e-14 m/s on a 2-mass chain, and a force between ``f_c`` and
+        ``f_s`` after it would keep such a body sliding for ever).  Default 0: only
+        an exact zero.  The verification of a general design passes ``1e-9 L /
+        t_f``, whose effect on the final position is at most ``1e-9 L``.
 
     Returns
     -------
@@ -511,12 +521,13 @@ def friction_response(sys, time, inputs, friction=None, initial_state=0, *, x0=N
     if not isinstance(friction, Friction):
         raise CtrlfricError("friction must be a ctrlfric.Friction (or None)")
     if _general(sys, friction):
-        return _general_response(sys, time, inputs, friction, initial_state, method)
+        return _general_response(sys, time, inputs, friction, initial_state, method,
+                                 rest_velocity)
     plant = frictional_plant(sys)
     t, u = _input_grid(time, inputs)
     x = state_vector(initial_state, plant.nstates, "initial_state")
     modes = _FreeModes(plant) if friction.is_zero else _collocated_modes(plant, friction)
-    return _hybrid_response(sys, modes, t, u, x, method, [u[0]])
+    return _hybrid_response(sys, modes, t, u, x, method, [u[0]], rest=rest_velocity)
 
 
 def _general(sys, friction):
@@ -562,7 +573,7 @@ def _general_inputs(time, inputs, m):
     return t, u.T
 
 
-def _general_response(sys, time, inputs, friction, initial_state, method):
+def _general_response(sys, time, inputs, friction, initial_state, method, rest=0.0):
     """:func:`friction_response` of a general plant (inputs: the controls, ``(m, N)``)."""
     plant = general_plant(sys, friction)
     t, u = _general_inputs(time, inputs, plant.ncontrols)
@@ -571,7 +582,8 @@ def _general_response(sys, time, inputs, friction, initial_state, method):
         modes = _GeneralModes(plant, friction.coulomb, friction.static)
     else:  # no frictional body: one linear mode, no events
         modes = _FreeModes(plant)
-    return _hybrid_response(plant.sys, modes, t, u, x, method, [u[0]], plant=plant)
+    return _hybrid_response(plant.sys, modes, t, u, x, method, [u[0]], plant=plant,
+                            rest=rest)
 
 
 _limit = threading.local()
@@ -612,9 +624,11 @@ def _check_time_limit(at):
                                 "'design.max_seconds')")
 
 
-def _hybrid_response(sys, modes, t, u, x, method, first_input, plant=None):
-    """The event-driven simulation of :func:`friction_response` on given modes."""
+def _hybrid_response(sys, modes, t, u, x, method, first_input, plant=None, rest=0.0):
+    """The event-driven simulation of :func:`friction_response` on given modes (``rest``
+    its ``rest_velocity``)."""
     flow, substep = _simulation(modes, t, u, method)
+    rest = 0.0 if isinstance(modes, _FreeModes) else rest  # no frictional body to hold
     vel = modes.velocity(x)
     if vel != 0 or isinstance(modes, _FreeModes):
         mode = SLIDING_POSITIVE if vel >= 0 else SLIDING_NEGATIVE
@@ -634,6 +648,12 @@ def _hybrid_response(sys, modes, t, u, x, method, first_input, plant=None):
         if mode == STUCK and modes.monitor(STUCK, x, uk) < 0:
             mode = modes.after_zero_velocity(x, uk)
             events.append((float(tk), "breakaway"))
+            trace[-1] = mode
+        elif rest > 0 and mode != STUCK and k and abs(modes.velocity(x)) <= rest and \
+                abs(modes.applied(modes.zero_velocity(x), uk)) <= modes.fs:
+            x = modes.zero_velocity(x)  # at rest at the sample (rest_velocity)
+            mode = STUCK
+            events.append((float(tk), "stick"))
             trace[-1] = mode
         remaining = t[k + 1] - tk
         # a mode that lasts no longer than this (rounding of the event times) ends at once

@@ -29,6 +29,11 @@ __all__ = ["MotionVerification", "propagate_schedule", "sliding_flow", "verify_m
 
 #: points per interval of the dense sign and stiction checks
 CHECK_POINTS = 64
+#: the stick-slip simulation's ``rest_velocity``, relative to ``L / t_f``: a schedule
+#: brings its body to rest at a sample to the LP's tolerance (3e-14 m/s on a 2-mass chain
+#: at N = 400, whose body then slid on under a force between f_c and f_s, 3.2 D off its
+#: target); a speed of 1e-9 L / t_f moves it by at most 1e-9 L over the whole move
+REST_VELOCITY = 1e-9
 
 
 @dataclass
@@ -129,7 +134,9 @@ def verify_motion(manoeuvre, time, inputs, modes, refined=False):
     holds it on the stuck intervals to ``1e-6`` of ``f_s``, and the
     stick-slip simulation ends within ``verify.position_rtol`` of the target
     (scaled by ``D``; ``verify.stiction_position_rtol`` where the schedule
-    holds the body stuck after it has moved).  ``refined=True`` (an input with
+    holds the body stuck after it has moved); the simulation takes a body slower
+    than ``REST_VELOCITY L / t_f`` at a sample for one at rest there
+    (``rest_velocity`` of :func:`~ctrlfric.friction_response`).  ``refined=True`` (an input with
     exact switch times, :func:`ctrlfric.refine_motion.refine_motion`) judges the
     travel by ``verify.refined_backward_rtol`` instead, and the stick-slip final
     state by ``verify.position_rtol`` even where the body sticks again.
@@ -175,7 +182,8 @@ def verify_motion(manoeuvre, time, inputs, modes, refined=False):
                                    if refined else None)
     response = friction_response(plant.sys, time, inputs, manoeuvre.friction
                                  if manoeuvre.friction is not None else None,
-                                 manoeuvre.initial_state)
+                                 manoeuvre.initial_state,
+                                 rest_velocity=REST_VELOCITY * manoeuvre.length / tf)
     final = response.final_state
     nonlinear = manoeuvre.scaled_error(final)
     bounds = manoeuvre.bounds_violation(inputs)
