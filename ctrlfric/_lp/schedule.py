@@ -172,7 +172,15 @@ class ScheduleLP:
         plant = self.plant
         modes = schedule.array() if plant.frictional else np.ones(N, int)
         steps = [self._step(tf, N, int(mode)) for mode in modes]
-        rows = [self._rows_at(tf, N, modes, k) for k in range(N)]
+        memo = {}  # the rows of a sample depend on its mode, the one before and its cuts
+        rows = []
+        for k in range(N):
+            cuts = self.cuts.get((N, k))
+            key = (int(modes[k]), int(modes[k - 1]) if k else None,
+                   tuple(sorted(cuts)) if cuts else ())
+            if key not in memo:
+                memo[key] = _merged(self._rows_at(tf, N, modes, k))
+            rows.append(memo[key])
         D = self.D
         A_eq, b_eq, A_ub, b_ub = _condensed(steps, rows, self.m.initial_state / D,
                                             self.final_weight, self.m.final_state / D)
@@ -467,6 +475,18 @@ def sign_cut_limit(margin, floor):
     if np.max(margin) <= (CREEP_FLOORS - 1.0) * floor:
         return -CREEP_DIP * floor
     return -0.5 * floor
+
+
+def _merged(rows):
+    """The rows of one sample in one block per kind: ``[(Cz, Cw, hi, equal)]`` with at
+    most one entry for ``equal`` False and one for True."""
+    out = []
+    for equal in (False, True):
+        part = [r for r in rows if r[3] == equal]
+        if part:
+            out.append((np.vstack([r[0] for r in part]), np.vstack([r[1] for r in part]),
+                        np.concatenate([np.atleast_1d(r[2]) for r in part]), equal))
+    return out
 
 
 def _upper(Cz, Cw, hi):
