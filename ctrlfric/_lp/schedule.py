@@ -513,7 +513,7 @@ def _condensed(steps, rows, z0, weight, target):
         cols = k * nu
         for Cz, Cw, hi, equal in rows[k]:
             block = np.hstack([Cz @ Z[:, :cols], Cw])
-            kinds[equal].add(block, 0, hi - Cz @ a)
+            kinds[equal].add(block, hi - Cz @ a)
         Pz, Gw, const = steps[k]
         Z[:, :cols] = Pz @ Z[:, :cols]
         Z[:, cols:cols + nu] = Gw
@@ -523,23 +523,24 @@ def _condensed(steps, rows, z0, weight, target):
     ones = np.ones((n, 1))
     for sign in (1.0, -1.0):
         block = np.hstack([sign * F, -ones])
-        kinds[False].add(block, 0, sign * miss)
+        kinds[False].add(block, sign * miss)
     A_eq, b_eq = kinds[True].matrix()
     A_ub, b_ub = kinds[False].matrix()
     return A_eq, b_eq, A_ub, b_ub
 
 
 class _Sparse:
-    """CSR rows collected as dense blocks that start at a column (the condensed rows)."""
+    """CSR rows collected as dense blocks on the first columns (the condensed rows: those
+    of sample ``k`` hold the inputs before it, and its own)."""
 
     def __init__(self, ncol):
         self.ncol = ncol
         self.data, self.indices, self.lengths, self.rhs = [], [], [], []
 
-    def add(self, block, start, rhs):
+    def add(self, block, rhs):
         r, w = block.shape
         self.data.append(block.ravel())
-        self.indices.append(np.tile(np.arange(start, start + w), r))
+        self.indices.append(np.tile(np.arange(w), r))
         self.lengths.append(np.full(r, w))
         self.rhs.append(np.broadcast_to(np.asarray(rhs, float), (r,)))
 
