@@ -248,3 +248,6 @@ def test_a_body_at_rest_to_rounding_at_a_sample_is_held_under_rest_velocity(gene
     pushed = cf.friction_response(sys, time, np.asarray(inputs) * 2.0, friction, x0,
                                   rest_velocity=1e-12)
     assert pushed.final_state[1] > 1.0
+    for bad in (-1e-12, np.nan, "slow"):
+        with pytest.raises(cf.CtrlfricError, match="rest_velocity"):
+            cf.friction_response(sys, time, inputs, friction, x0, rest_velocity=bad)

@@ -38,7 +38,7 @@ from ..model.exponential import zoh_flows
 from ..model.friction import Friction
 from ..model.general import general_plant
 from ..model.plant import frictional_plant
-from ..validation import finite_array, keyword_alias, state_vector
+from ..validation import finite_array, finite_scalar, keyword_alias, state_vector
 
 __all__ = ["friction_response", "simulate_friction", "FrictionResponseData", "STUCK",
            "SLIDING_POSITIVE", "SLIDING_NEGATIVE"]
@@ -517,6 +517,7 @@ def friction_response(sys, time, inputs, friction=None, initial_state=0, *, x0=N
     1.0
     """
     initial_state = keyword_alias(initial_state, x0, "initial_state", "x0", default=0)
+    rest_velocity = finite_scalar(rest_velocity, "rest_velocity", nonnegative=True)
     friction = friction if friction is not None else Friction.none()
     if not isinstance(friction, Friction):
         raise CtrlfricError("friction must be a ctrlfric.Friction (or None)")
