@@ -15,13 +15,17 @@ friction input column, so that the design takes the general path
 """
 
 import argparse
+import os
+import sys
 import time
 import warnings
 
-import control as ct
 import numpy as np
 
 import ctrlfric as cf
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
+from oracles import chain_in_random_basis  # noqa: E402
 
 
 def chain(n, seed):
@@ -30,32 +34,13 @@ def chain(n, seed):
     return cf.mass_spring_chain(rng.uniform(0.5, 2.0, n), rng.uniform(2e3, 2e4, n - 1))
 
 
-def in_basis(sys, friction, seed):
-    """``(sys, T, friction)``: the chain in a random basis ``z = T x``, friction on its
-    first mass named by a velocity output and a friction input."""
-    nx = sys.nstates
-    A, B = np.asarray(sys.A, float), np.asarray(sys.B, float)
-    rng = np.random.default_rng(seed)
-    while True:
-        T = rng.normal(size=(nx, nx))
-        if np.linalg.cond(T) < 50:
-            break
-    if friction is None:
-        return ct.similarity_transform(ct.ss(A, B, np.eye(nx), 0), T), T, None
-    C = np.vstack([np.eye(nx), np.eye(nx)[nx // 2]])
-    general = ct.ss(A, np.column_stack([B, B]), C, 0, inputs=["u", "Ff"],
-                    outputs=[f"y{i}" for i in range(nx)] + ["body"])
-    named = cf.Friction(friction.static, friction.coulomb, velocity="body", input="Ff")
-    return ct.similarity_transform(general, T), T, named
-
-
 def run(n, N, friction, seed, basis=None):
     """One design: a row of the table."""
     sys = chain(n, seed)
     xf = cf.rigid_translation(sys, 0.01)
     friction = cf.Friction(8, 6) if friction else None
     if basis is not None:
-        sys, T, friction = in_basis(sys, friction, basis)
+        sys, T, friction = chain_in_random_basis(sys, friction, 0, basis)
         xf = T @ xf
     t0 = time.perf_counter()
     try:

@@ -387,18 +387,24 @@ def in_random_basis(case, seed):
     (the pushed mass's column of ``B``) and that mass's velocity an output
     ``body``, so that both survive the change of basis ``z = T x``.
     """
-    chain = case.sys()
+    return chain_in_random_basis(case.sys(), case.friction, case.actuated, seed)
+
+
+def chain_in_random_basis(chain, friction, actuated, seed):
+    """``(sys, T, friction)``: ``chain`` in the random basis ``z = T x`` of ``seed``, its
+    friction (a :class:`ctrlfric.Friction` or None) on mass ``actuated`` named by a
+    velocity output ``body`` and a friction input ``Ff`` (see :func:`in_random_basis`)."""
     nx = chain.nstates
     A, B = np.asarray(chain.A, float), np.asarray(chain.B, float)
-    if case.friction is None:
-        sys, friction = ct.ss(A, B, np.eye(nx), 0), None
+    if friction is None:
+        sys, named = ct.ss(A, B, np.eye(nx), 0), None
     else:
-        C = np.vstack([np.eye(nx), np.eye(nx)[nx // 2 + case.actuated]])
+        C = np.vstack([np.eye(nx), np.eye(nx)[nx // 2 + actuated]])
         sys = ct.ss(A, np.column_stack([B, B]), C, 0, inputs=["u", "Ff"],
                     outputs=[f"y{i}" for i in range(nx)] + ["body"])
-        friction = cf.Friction(case.static, case.coulomb, velocity="body", input="Ff")
+        named = cf.Friction(friction.static, friction.coulomb, velocity="body", input="Ff")
     T = random_basis(nx, seed)
-    return ct.similarity_transform(sys, T), T, friction
+    return ct.similarity_transform(sys, T), T, named
 
 
 def check_success_in_basis(case, res):

@@ -353,7 +353,7 @@ class ScheduleLP:
         for k in range(N):
             mode = int(modes[k])
             cz, cw, c0 = self._dense(tf, N, mode)
-            friction = 0.0 if mode == STUCK else -mode * self.m.coulomb
+            friction = self._friction(mode)
             values = cz @ z[k] + cw @ W[k] + c0 * friction
             if mode != STUCK:  # the margin above the floor, row 0 of each point
                 margin = mode * values[0::2] - floor
